@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.16)
+project(lola_walking VERSION 0.1.0 DESCRIPTION "Model-based predictive bipedal walking stabilization" LANGUAGES CXX)
+
+# Release by default: the controllers and the probe are measured, not debugged, by default.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(LOLA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(LOLA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_program(LOLA_FASTDDSGEN fastddsgen REQUIRED)
+
+# Warnings apply to the project's own code only (generated DDS code is included as SYSTEM).
+function(lola_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+endfunction()
+
+add_subdirectory(idl)
+add_subdirectory(components/config)
+add_subdirectory(components/bus)
+add_subdirectory(tools/bus_probe)
+
+if(LOLA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

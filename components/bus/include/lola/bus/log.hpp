@@ -1,0 +1,52 @@
+// Minimal leveled logging to stderr for the node processes.
+//
+// stdout is reserved for the lines other programs read (READY, results); everything a
+// person reads goes to stderr, one line per call, so compose can prefix and store it.
+#pragma once
+
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+namespace lola::log {
+
+enum class Level { kError = 0, kWarn = 1, kInfo = 2, kDebug = 3 };
+
+/// Parses "error", "warn", "info", "debug"; nullopt for anything else.
+std::optional<Level> parse_level(std::string_view text);
+void set_level(Level level);
+Level level();
+/// Prefix written before every line (the component name).
+void set_component(std::string name);
+
+/// Writes one line "<component> <level>: <message>" if `level` is enabled. Thread-safe.
+void write(Level level, std::string_view message);
+
+namespace detail {
+template <class... Args>
+std::string concat(const Args&... args) {
+  std::ostringstream out;
+  (out << ... << args);
+  return out.str();
+}
+}  // namespace detail
+
+template <class... Args>
+void error(const Args&... args) {
+  write(Level::kError, detail::concat(args...));
+}
+template <class... Args>
+void warn(const Args&... args) {
+  if (level() >= Level::kWarn) write(Level::kWarn, detail::concat(args...));
+}
+template <class... Args>
+void info(const Args&... args) {
+  if (level() >= Level::kInfo) write(Level::kInfo, detail::concat(args...));
+}
+template <class... Args>
+void debug(const Args&... args) {
+  if (level() >= Level::kDebug) write(Level::kDebug, detail::concat(args...));
+}
+
+}  // namespace lola::log

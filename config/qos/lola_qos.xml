@@ -1,0 +1,235 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  QoS of the LOLA walking control bus (Fast DDS 2.9), loaded explicitly by every process
+  (components/bus); the launcher sets SKIP_DEFAULT_XML_FILE=1 so no stray
+  DEFAULT_FASTRTPS_PROFILES.xml changes it. Why each setting (see DESIGN.md section 3):
+  - participant lease 2 s, announcements every 0.5 s, the same in every process: the 20 s
+    default hides a killed peer for 20 s; a lease shorter than the announcement flaps.
+  - data-sharing OFF everywhere: a dead data-sharing reader can block a writer, and its
+    segment files outlive a SIGKILL. Shared-memory *transport* stays on (builtin).
+  - deadline on writer AND reader: a reader-only deadline never matches the default
+    (infinite) writer deadline.
+  - liveliness AUTOMATIC with a 1 s lease on the streams, so a SIGKILLed writer is noticed
+    by its readers within ~1 s (the participant lease removes it after 2 s anyway).
+  Profile names are referenced from components/bus/include/lola/bus/topics.hpp.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>lola.udpv4</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- Default participant: builtin transports (SHM between processes of one host, UDPv4). -->
+    <participant profile_name="lola.participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- UDPv4 only (no SHM): what crosses hosts; the bus probe measures both. -->
+    <participant profile_name="lola.participant.udp">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>lola.udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- 1 kHz streams (device/state, device/command, control/joint_command, sensors,
+         estimate, sim/truth): RELIABLE, KEEP_LAST 8, VOLATILE, deadline 5 ms. -->
+    <data_writer profile_name="lola.stream">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>5000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <!-- Lockstep / recording reader of a stream: every sample, none lost. -->
+    <data_reader profile_name="lola.stream">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>5000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <!-- Realtime controller reader of a stream: acts on the newest sample, judges
+         staleness by its tick; a retransmission would only deliver old data. -->
+    <data_reader profile_name="lola.stream.latest">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>5000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- Best-effort pair, the reference the bus probe compares the stream profile against. -->
+    <data_writer profile_name="lola.best_effort">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lola.best_effort">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- State that a restarted consumer needs at once (plan, control/modification,
+         sim/control): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1. -->
+    <data_writer profile_name="lola.latched">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lola.latched">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- user/command: every command kept and delivered once, also to a late planner. -->
+    <data_writer profile_name="lola.command">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lola.command">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- Events that must all arrive but need not reach late joiners (stabilizer, sim/push). -->
+    <data_writer profile_name="lola.event">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lola.event">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- health: keyed by component name, the latest report per component, also for a
+         monitor that starts later. -->
+    <data_writer profile_name="lola.health">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lola.health">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>
