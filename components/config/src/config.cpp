@@ -51,7 +51,12 @@ YAML::Node Reader::lookup(const char* key) {
   visited_.insert(key);
   const YAML::Node& map = node_;  // const: lookup must not insert the key
   YAML::Node child = map[key];
-  if (child && child.IsNull()) fail(line_of(child), key, "has no value");
+  if (child && child.IsNull()) {
+    // A null value's mark is where the next token starts: report the key's line instead.
+    for (const auto& entry : map) {
+      if (entry.first.Scalar() == key) fail(line_of(entry.first), key, "has no value");
+    }
+  }
   return child;
 }
 

@@ -106,12 +106,15 @@ class Reader {
     try {
       if constexpr (std::is_same_v<T, bool> || std::is_arithmetic_v<T> ||
                     std::is_same_v<T, std::string>) {
-        if (!child.IsScalar()) fail(line_of(child), key, std::string("expected ") + type_name<T>());
+        if (!child.IsScalar())
+          fail(line_of(child), key,
+               std::string("expected ") + type_name<T>() + ", got " + (child.IsMap() ? "a mapping" : "a list"));
       }
       return child.as<T>();
     } catch (const YAML::Exception&) {
-      fail(line_of(child), key, std::string("expected ") + type_name<T>() + ", got '" +
-                                    (child.IsScalar() ? child.Scalar() : "a non-scalar") + "'");
+      fail(line_of(child), key,
+           std::string("expected ") + type_name<T>() + ", got " +
+               (child.IsScalar() ? "'" + child.Scalar() + "'" : std::string("a list or mapping")));
     }
   }
 
