@@ -14,7 +14,6 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(LOLA_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(LOLA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)

@@ -259,7 +259,7 @@ void NodeMain::watch_signals() {
   const timespec poll{0, 100000000};
   while (!stop_signal_thread_.load()) {
     const int sig = sigtimedwait(&set, nullptr, &poll);
-    if (sig == SIGINT || sig == SIGTERM) {
+    if ((sig == SIGINT || sig == SIGTERM) && !shutdown_.requested()) {
       log::info(sig == SIGINT ? "SIGINT" : "SIGTERM", ": shutting down");
       shutdown_.request();
     }

@@ -156,4 +156,26 @@ TEST(Endpoints, HealthIsKeyedByComponent) {
   }
 }
 
+TEST(Endpoints, IncompatibleQosIsCountedOnBothSides) {
+  auto p = lola::bus::test::make_participant(116);
+  ShutdownSignal shutdown;
+  // A best-effort writer cannot serve a reliable reader: RELIABILITY is incompatible.
+  Writer<StateType> writer(*p, topics::kDeviceState, lola::bus::profiles::kBestEffort);
+  Reader<StateType> reader(*p, topics::kDeviceState, shutdown);
+  EXPECT_TRUE(lola::bus::wait_until(
+      [&] {
+        return writer.counters().incompatible_qos.load() > 0 &&
+               reader.counters().incompatible_qos.load() > 0;
+      },
+      10s, shutdown));
+  EXPECT_EQ(writer.matched(), 0);
+  EXPECT_EQ(reader.matched(), 0);
+}
+
+TEST(Endpoints, QosPolicyNamesForLogs) {
+  EXPECT_STREQ(lola::bus::qos_policy_name(eprosima::fastdds::dds::RELIABILITY_QOS_POLICY_ID),
+               "RELIABILITY");
+  EXPECT_STREQ(lola::bus::qos_policy_name(eprosima::fastdds::dds::DEADLINE_QOS_POLICY_ID), "DEADLINE");
+}
+
 }  // namespace

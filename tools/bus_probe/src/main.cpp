@@ -69,14 +69,14 @@ class RttLog {
     std::lock_guard<std::mutex> lock(mutex_);
     return received_;
   }
-  /// RTTs of ticks [first, last), in any order; lost samples are absent.
-  std::vector<int64_t> window(uint64_t first, uint64_t last) const {
+  /// RTTs of ticks [first, last) in tick order; lost samples are absent.
+  std::vector<std::pair<uint64_t, int64_t>> window(uint64_t first, uint64_t last) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<int64_t> out;
+    std::vector<std::pair<uint64_t, int64_t>> out;
     out.reserve(last - first);
     for (uint64_t t = first; t < last; ++t) {
       const int64_t v = rtt_ns_[t % rtt_ns_.size()];
-      if (v >= 0) out.push_back(v);
+      if (v >= 0) out.emplace_back(t, v);
     }
     return out;
   }
@@ -160,7 +160,17 @@ int run_ping(NodeContext& ctx, const ProbeConfig& config) {
   const uint64_t received = log.received();
   const uint64_t window = forever ? std::min<uint64_t>(sent, 1u << 16) : sent;
   const uint64_t first = std::min<uint64_t>(sent, std::max<uint64_t>(sent - window, config.warmup));
-  write_result(config, sent, received, lola::probe::summarize(log.window(first, sent)), timer.overruns());
+  const auto measured = log.window(first, sent);
+  std::vector<int64_t> rtt_ns;
+  rtt_ns.reserve(measured.size());
+  for (const auto& m : measured) rtt_ns.push_back(m.second);
+  write_result(config, sent, received, lola::probe::summarize(std::move(rtt_ns)), timer.overruns());
+  if (!config.samples.empty()) {
+    std::ofstream csv(config.samples);
+    csv << "tick,rtt_us\n";
+    for (const auto& [tick, ns] : measured) csv << tick << "," << static_cast<double>(ns) / 1000.0 << "\n";
+    if (!csv) throw std::runtime_error(config.samples + ": cannot write the samples file");
+  }
   return 0;
 }
 
@@ -178,6 +188,7 @@ int main(int argc, char** argv) {
   node.cli().add("--count", "N", "samples to send, 0 = until SIGINT (default 5000)", &config.count);
   node.cli().add("--warmup", "N", "samples left out of the statistics (default 100)", &config.warmup);
   node.cli().add("--out", "FILE", "write the result as JSON", &config.out);
+  node.cli().add("--samples", "FILE", "write every measured round trip as CSV", &config.samples);
   if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;
   // Flags bypass the file's checks: validate the merged result the same way.
   try {

@@ -21,6 +21,7 @@ struct ProbeConfig {
   double drain_s = 0.5;             // ping: how long to wait for the last echoes after sending [s]
   double stats_period_s = 0.5;      // ping: period of the STAT progress lines [s]
   std::string out;                  // ping: JSON result file (empty: none)
+  std::string samples;              // ping: CSV of every measured round trip (empty: none)
 
   template <class V>
   void visit(V& v) {
@@ -34,6 +35,7 @@ struct ProbeConfig {
     v.field("drain_s", drain_s, "wait for the last echoes [s]", config::Range{0.0, 60.0});
     v.field("stats_period_s", stats_period_s, "period of STAT lines [s]", config::Range{0.05, 60.0});
     v.field("out", out, "JSON result file");
+    v.field("samples", samples, "CSV file of the measured round trips (tick, rtt_us)");
   }
 };
 
