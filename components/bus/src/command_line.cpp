@@ -90,7 +90,8 @@ CommandLine::Status CommandLine::parse(int argc, char** argv, std::string& error
 }
 
 void CommandLine::apply() const {
-  for (const Flag& f : flags_) f.apply();
+  for (const Flag& f : flags_)
+    f.apply();
 }
 
 std::string CommandLine::usage() const {
@@ -100,7 +101,8 @@ std::string CommandLine::usage() const {
   for (const Flag& f : flags_) {
     std::string left = f.name + (f.value_name.empty() ? "" : " " + f.value_name);
     out << "  " << left;
-    for (std::size_t n = left.size(); n < 21; ++n) out << ' ';
+    for (std::size_t n = left.size(); n < 21; ++n)
+      out << ' ';
     out << "  " << f.help << "\n";
   }
   return out.str();

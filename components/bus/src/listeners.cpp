@@ -6,7 +6,8 @@ namespace lola::bus {
 
 using namespace eprosima::fastdds::dds;
 
-void CountingWriterListener::on_publication_matched(DataWriter*, const PublicationMatchedStatus& s) {
+void CountingWriterListener::on_publication_matched(DataWriter*,
+                                                    const PublicationMatchedStatus& s) {
   counters_.matched.store(s.current_count);
   log::debug("writer ", topic_, ": matched readers ", s.current_count);
 }
@@ -28,9 +29,9 @@ void CountingWriterListener::on_liveliness_lost(DataWriter*, const LivelinessLos
 }
 
 StatusMask CountingWriterListener::mask() {
-  return StatusMask::publication_matched() << StatusMask::offered_deadline_missed()
-                                           << StatusMask::offered_incompatible_qos()
-                                           << StatusMask::liveliness_lost();
+  return StatusMask::publication_matched()
+         << StatusMask::offered_deadline_missed() << StatusMask::offered_incompatible_qos()
+         << StatusMask::liveliness_lost();
 }
 
 void CountingReaderListener::on_subscription_matched(DataReader*,
@@ -67,11 +68,10 @@ void CountingReaderListener::on_requested_incompatible_qos(
 }
 
 StatusMask CountingReaderListener::mask() {
-  return StatusMask::subscription_matched() << StatusMask::requested_deadline_missed()
-                                            << StatusMask::liveliness_changed()
-                                            << StatusMask::sample_lost()
-                                            << StatusMask::sample_rejected()
-                                            << StatusMask::requested_incompatible_qos();
+  return StatusMask::subscription_matched()
+         << StatusMask::requested_deadline_missed() << StatusMask::liveliness_changed()
+         << StatusMask::sample_lost() << StatusMask::sample_rejected()
+         << StatusMask::requested_incompatible_qos();
 }
 
 }  // namespace lola::bus

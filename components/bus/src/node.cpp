@@ -1,6 +1,5 @@
 #include "lola/bus/node.hpp"
 
-#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <signal.h>
 #include <unistd.h>
 
@@ -8,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <iostream>
 
 #include "lola/bus/endpoints.hpp"
@@ -34,14 +34,22 @@ static_assert(static_cast<uint8_t>(HealthState::kStopping) == health_state::STOP
 
 const char* health_state_name(HealthState state) {
   switch (state) {
-    case HealthState::kStarting: return "starting";
-    case HealthState::kOk: return "ok";
-    case HealthState::kDegraded: return "degraded";
-    case HealthState::kHold: return "hold";
-    case HealthState::kDamp: return "damp";
-    case HealthState::kStale: return "stale";
-    case HealthState::kFault: return "fault";
-    case HealthState::kStopping: return "stopping";
+    case HealthState::kStarting:
+      return "starting";
+    case HealthState::kOk:
+      return "ok";
+    case HealthState::kDegraded:
+      return "degraded";
+    case HealthState::kHold:
+      return "hold";
+    case HealthState::kDamp:
+      return "damp";
+    case HealthState::kStale:
+      return "stale";
+    case HealthState::kFault:
+      return "fault";
+    case HealthState::kStopping:
+      return "stopping";
   }
   return "?";
 }
@@ -152,7 +160,8 @@ void HealthReporter::publish(const HealthState* state_override) {
     c.value(value);
     out.push_back(c);
   };
-  for (const auto& entry : impl_->counters) add(entry.first, entry.second.load());
+  for (const auto& entry : impl_->counters)
+    add(entry.first, entry.second.load());
   for (const auto& w : impl_->watched) {
     add(w.label + ".deadline_missed", static_cast<int64_t>(w.counters->deadline_missed.load()));
     add(w.label + ".samples_lost", static_cast<int64_t>(w.counters->samples_lost.load()));
@@ -198,9 +207,11 @@ NodeMain::NodeMain(std::string name, std::string summary)
   log::set_component(name_);
   cli_.add("--config", "FILE", "YAML parameters of this node", &options_.config_file);
   cli_.add("--domain", "N", "DDS domain id (default: $LOLA_DOMAIN, else 0)", &options_.domain_id);
-  cli_.add("--qos", "FILE", "Fast DDS QoS profile XML (default: $LOLA_QOS_FILE, else config/qos/lola_qos.xml)",
+  cli_.add("--qos", "FILE",
+           "Fast DDS QoS profile XML (default: $LOLA_QOS_FILE, else config/qos/lola_qos.xml)",
            &options_.qos_file);
-  cli_.add("--log-level", "LEVEL", "error, warn, info or debug (default info)", &options_.log_level);
+  cli_.add("--log-level", "LEVEL", "error, warn, info or debug (default info)",
+           &options_.log_level);
 }
 
 NodeMain::~NodeMain() {
@@ -217,13 +228,15 @@ int NodeMain::parse_command_line(int argc, char** argv) {
     case CommandLine::Status::kUsageError:
       std::cerr << name_ << ": " << error << "\n" << cli_.usage();
       return 2;
-    case CommandLine::Status::kOk: break;
+    case CommandLine::Status::kOk:
+      break;
   }
   cli_.apply();
   const auto level = log::parse_level(options_.log_level);
   if (!level) {
     std::cerr << name_ << ": --log-level: '" << options_.log_level
-              << "' is not one of error, warn, info, debug\n" << cli_.usage();
+              << "' is not one of error, warn, info, debug\n"
+              << cli_.usage();
     return 2;
   }
   log::set_level(*level);

@@ -1,9 +1,8 @@
 #include "lola/bus/participant.hpp"
 
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-
-#include <cstdlib>
 #include <fstream>
 
 namespace lola::bus {
@@ -24,7 +23,8 @@ void load_qos_profiles(const std::string& path) {
   if (!std::ifstream(path)) throw BusError(path + ": cannot open the QoS profile file");
   // Never read a DEFAULT_FASTRTPS_PROFILES.xml lying in the working directory.
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
-  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
+  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) !=
+      ReturnCode_t::RETCODE_OK)
     throw BusError(path + ": Fast DDS rejected the QoS profile file (see its log above)");
   loaded = path;
 }
@@ -75,9 +75,11 @@ eprosima::fastdds::dds::Topic* Participant::topic(const std::string& name,
     return it->second;
   }
   const std::string type_name = type.get_type_name();
-  if (!participant_->find_type(type_name).get() && type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+  if (!participant_->find_type(type_name).get() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
     throw BusError("cannot register type " + type_name);
-  auto* topic = participant_->create_topic(name, type_name, eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  auto* topic =
+      participant_->create_topic(name, type_name, eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
   if (!topic) throw BusError("cannot create topic " + name + " of type " + type_name);
   topics_.emplace(name, topic);
   return topic;

@@ -27,7 +27,8 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   try {
     YAML::Node node = YAML::Load(text);
     if (node.IsNull()) return YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
-    if (!node.IsMap()) throw ConfigError(file, node.Mark().line + 1, "", "expected a mapping of keys");
+    if (!node.IsMap())
+      throw ConfigError(file, node.Mark().line + 1, "", "expected a mapping of keys");
     return node;
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file, e.mark.line + 1, "", "malformed YAML: " + e.msg);

@@ -26,11 +26,11 @@ TEST(Liveliness, KilledPublisherIsSeenWithinThreeSeconds) {
   lola::bus::Writer<ProbeType> pong(participant, lola::bus::topics::kProbePong);
   lola::bus::Reader<ProbeType> ping(participant, lola::bus::topics::kProbePing, shutdown);
 
-  lola::test::Process publisher({{LOLA_PROBE, "--role", "ping", "--count", "0", "--domain",
-                                  std::to_string(kDomain)},
-                                 {{"SKIP_DEFAULT_XML_FILE", "1"}}});
-  ASSERT_TRUE(publisher.wait_for_line(lola::test::Stream::out,
-                                      [](const std::string& l) { return l == "READY"; }, 20s))
+  lola::test::Process publisher(
+      {{LOLA_PROBE, "--role", "ping", "--count", "0", "--domain", std::to_string(kDomain)},
+       {{"SKIP_DEFAULT_XML_FILE", "1"}}});
+  ASSERT_TRUE(publisher.wait_for_line(
+      lola::test::Stream::out, [](const std::string& l) { return l == "READY"; }, 20s))
       << publisher.transcript();
   lola_msgs::msg::DeviceState sample{};
   ASSERT_EQ(ping.wait_for_tick(50, 10s, sample), lola::bus::WaitResult::kSample)
@@ -49,8 +49,10 @@ TEST(Liveliness, KilledPublisherIsSeenWithinThreeSeconds) {
   ASSERT_TRUE(noticed) << "no liveliness change within 10 s";
   EXPECT_LT(detected_after, 3s) << "seen after "
                                 << std::chrono::duration<double>(detected_after).count() << " s";
-  RecordProperty("detect_ms",
-                 static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(detected_after).count()));
+  RecordProperty(
+      "detect_ms",
+      static_cast<int>(
+          std::chrono::duration_cast<std::chrono::milliseconds>(detected_after).count()));
   EXPECT_TRUE(lola::bus::wait_until([&] { return ping.matched() == 0; }, 10s, shutdown))
       << "the dead writer is still matched";
 }

@@ -50,7 +50,8 @@ TEST(NodeCli, BadFlagValuesExitTwo) {
     const RunResult r = probe(args);
     ASSERT_TRUE(r.status);
     EXPECT_EQ(r.status->code, 2) << args[0] << " " << args[1] << ": " << r.err;
-    EXPECT_NE(r.err.find(args[1]), std::string::npos) << "the message should quote the value: " << r.err;
+    EXPECT_NE(r.err.find(args[1]), std::string::npos)
+        << "the message should quote the value: " << r.err;
   }
 }
 
@@ -60,7 +61,8 @@ TEST(NodeCli, BadConfigNamesFileLineAndKeyAndExitsOne) {
   const RunResult r = probe({"--config", path});
   ASSERT_TRUE(r.status);
   EXPECT_EQ(r.status->code, 1) << r.status->describe();
-  EXPECT_NE(r.err.find(path + ":2: rate_hz: expected a number, got 'fast'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(path + ":2: rate_hz: expected a number, got 'fast'"), std::string::npos)
+      << r.err;
 }
 
 TEST(NodeCli, ConfigErrorsOfEveryKind) {
@@ -92,10 +94,10 @@ TEST(NodeCli, BadDomainEnvironmentIsNamed) {
 }
 
 TEST(NodeCli, SigintStopsTheNodeCleanly) {
-  lola::test::Process pong({{LOLA_PROBE, "--role", "pong", "--domain", "122"},
-                            {{"SKIP_DEFAULT_XML_FILE", "1"}}});
-  ASSERT_TRUE(pong.wait_for_line(lola::test::Stream::out,
-                                 [](const std::string& l) { return l == "READY"; }, 20s))
+  lola::test::Process pong(
+      {{LOLA_PROBE, "--role", "pong", "--domain", "122"}, {{"SKIP_DEFAULT_XML_FILE", "1"}}});
+  ASSERT_TRUE(pong.wait_for_line(
+      lola::test::Stream::out, [](const std::string& l) { return l == "READY"; }, 20s))
       << pong.transcript();
   ASSERT_TRUE(pong.send_signal(SIGINT));
   const auto status = pong.wait(10s);

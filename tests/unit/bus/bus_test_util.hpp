@@ -9,8 +9,8 @@
 
 namespace lola::bus::test {
 
-inline std::unique_ptr<Participant> make_participant(int domain, const std::string& name = "test",
-                                                     const std::string& profile = "lola.participant") {
+inline std::unique_ptr<Participant> make_participant(
+    int domain, const std::string& name = "test", const std::string& profile = "lola.participant") {
   ParticipantOptions options;
   options.domain_id = domain;
   options.qos_file = LOLA_QOS_FILE;

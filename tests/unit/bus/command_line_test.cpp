@@ -12,7 +12,8 @@ using lola::bus::CommandLine;
 CommandLine::Status parse(CommandLine& cli, std::vector<std::string> args, std::string& error) {
   args.insert(args.begin(), "prog");
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (auto& a : args)
+    argv.push_back(a.data());
   return cli.parse(static_cast<int>(argv.size()), argv.data(), error);
 }
 
@@ -25,7 +26,8 @@ TEST(CommandLine, ValuesAreAppliedOnlyOnApply) {
   cli.add("--role", "ROLE", "role", &role);
   cli.add_switch("--verbose", "talk", &verbose);
   std::string error;
-  ASSERT_EQ(parse(cli, {"--rate", "250.5", "--role=pong", "--verbose"}, error), CommandLine::Status::kOk)
+  ASSERT_EQ(parse(cli, {"--rate", "250.5", "--role=pong", "--verbose"}, error),
+            CommandLine::Status::kOk)
       << error;
   EXPECT_DOUBLE_EQ(rate, 1.0);  // a config file may still be loaded in between
   cli.apply();

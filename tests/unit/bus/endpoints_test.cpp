@@ -1,4 +1,6 @@
 // Typed endpoints: deadline counters, wait-for-tick, newest sample, keyed health.
+#include "lola/bus/endpoints.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,7 +9,6 @@
 #include <thread>
 
 #include "bus_test_util.hpp"
-#include "lola/bus/endpoints.hpp"
 #include "lola/bus/node.hpp"
 #include "lola_msgs/msg/DeviceStatePubSubTypes.h"
 #include "lola_msgs/msg/HealthPubSubTypes.h"
@@ -175,7 +176,8 @@ TEST(Endpoints, IncompatibleQosIsCountedOnBothSides) {
 TEST(Endpoints, QosPolicyNamesForLogs) {
   EXPECT_STREQ(lola::bus::qos_policy_name(eprosima::fastdds::dds::RELIABILITY_QOS_POLICY_ID),
                "RELIABILITY");
-  EXPECT_STREQ(lola::bus::qos_policy_name(eprosima::fastdds::dds::DEADLINE_QOS_POLICY_ID), "DEADLINE");
+  EXPECT_STREQ(lola::bus::qos_policy_name(eprosima::fastdds::dds::DEADLINE_QOS_POLICY_ID),
+               "DEADLINE");
 }
 
 }  // namespace

@@ -9,7 +9,8 @@ namespace {
 
 TEST(LatencyStats, NearestRankPercentilesOfOneToHundred) {
   std::vector<int64_t> ns;
-  for (int i = 100; i >= 1; --i) ns.push_back(i * 1000);  // 1..100 us, reversed
+  for (int i = 100; i >= 1; --i)
+    ns.push_back(i * 1000);  // 1..100 us, reversed
   const auto s = lola::probe::summarize(ns);
   EXPECT_EQ(s.samples, 100u);
   EXPECT_DOUBLE_EQ(s.p50_us, 50.0);
@@ -29,7 +30,8 @@ TEST(LatencyStats, SingleSampleAndEmpty) {
 TEST(LatencyStats, OrderDoesNotMatter) {
   std::vector<int64_t> ns(1000);
   std::mt19937 rng(42);
-  for (auto& v : ns) v = std::uniform_int_distribution<int64_t>(1000, 900000)(rng);
+  for (auto& v : ns)
+    v = std::uniform_int_distribution<int64_t>(1000, 900000)(rng);
   auto shuffled = ns;
   std::shuffle(shuffled.begin(), shuffled.end(), rng);
   EXPECT_DOUBLE_EQ(lola::probe::summarize(ns).p99_us, lola::probe::summarize(shuffled).p99_us);

@@ -1,6 +1,7 @@
 // The QoS XML is what the endpoints get: the profile values, not Fast DDS defaults.
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 
 #include "bus_test_util.hpp"
 #include "lola/bus/endpoints.hpp"
@@ -77,7 +78,8 @@ TEST(QosProfile, UnknownProfileIsAnErrorNamingIt) {
   } catch (const lola::bus::BusError& e) {
     EXPECT_NE(std::string(e.what()).find("lola.no_such_profile"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(lola::bus::test::make_participant(106, "x", "lola.no_participant"), lola::bus::BusError);
+  EXPECT_THROW(lola::bus::test::make_participant(106, "x", "lola.no_participant"),
+               lola::bus::BusError);
 }
 
 TEST(QosProfile, MissingQosFileIsNamed) {

@@ -1,12 +1,12 @@
 // lola_config: YAML <-> config structs, and the errors a user sees for bad files.
+#include "lola/config/config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include "lola/config/config.hpp"
 
 namespace {
 
@@ -90,7 +90,8 @@ TEST(Config, OutOfRangeNamesTheBounds) {
 }
 
 TEST(Config, NaNIsOutOfRange) {
-  EXPECT_NE(error_of("rate_hz: .nan\n").find("rate_hz: value .nan is out of range"), std::string::npos);
+  EXPECT_NE(error_of("rate_hz: .nan\n").find("rate_hz: value .nan is out of range"),
+            std::string::npos);
 }
 
 TEST(Config, UnknownKeyIsRefusedWithItsPath) {

@@ -30,7 +30,8 @@ inline LatencySummary summarize(std::vector<int64_t> rtt_ns) {
   s.p99_us = rank(0.99);
   s.max_us = static_cast<double>(rtt_ns.back()) / 1000.0;
   double sum = 0;
-  for (int64_t v : rtt_ns) sum += static_cast<double>(v);
+  for (int64_t v : rtt_ns)
+    sum += static_cast<double>(v);
   s.mean_us = sum / static_cast<double>(rtt_ns.size()) / 1000.0;
   return s;
 }

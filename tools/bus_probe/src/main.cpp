@@ -35,7 +35,8 @@ const char* reader_profile(const ProbeConfig& c) {
 }
 
 int run_pong(NodeContext& ctx, const ProbeConfig& config) {
-  lola::bus::Writer<ProbeType> echo(ctx.participant(), lola::bus::topics::kProbePong, writer_profile(config));
+  lola::bus::Writer<ProbeType> echo(ctx.participant(), lola::bus::topics::kProbePong,
+                                    writer_profile(config));
   auto& echoed = ctx.health().counter("echoed");
   // Echo from the middleware's receive thread: the probe measures the bus, not a wake-up.
   lola::bus::CallbackReader<ProbeType> ping(
@@ -101,18 +102,20 @@ void write_result(const ProbeConfig& c, uint64_t sent, uint64_t received,
   if (c.out.empty()) return;
   std::ofstream out(c.out);
   out << "{\"transport\": \"" << c.transport << "\", \"qos\": \"" << c.qos
-      << "\", \"rate_hz\": " << c.rate_hz << ", \"sent\": " << sent << ", \"received\": " << received
-      << ", \"lost\": " << (sent - received) << ", \"late_sends\": " << late_sends
-      << ", \"warmup\": " << c.warmup << ", \"rtt_us\": {\"p50\": " << s.p50_us << ", \"p90\": "
-      << s.p90_us << ", \"p99\": " << s.p99_us << ", \"max\": " << s.max_us << ", \"mean\": "
-      << s.mean_us << ", \"samples\": " << s.samples << "}}\n";
+      << "\", \"rate_hz\": " << c.rate_hz << ", \"sent\": " << sent
+      << ", \"received\": " << received << ", \"lost\": " << (sent - received)
+      << ", \"late_sends\": " << late_sends << ", \"warmup\": " << c.warmup
+      << ", \"rtt_us\": {\"p50\": " << s.p50_us << ", \"p90\": " << s.p90_us
+      << ", \"p99\": " << s.p99_us << ", \"max\": " << s.max_us << ", \"mean\": " << s.mean_us
+      << ", \"samples\": " << s.samples << "}}\n";
   if (!out) throw std::runtime_error(c.out + ": cannot write the result file");
 }
 
 int run_ping(NodeContext& ctx, const ProbeConfig& config) {
   const bool forever = config.count == 0;
   RttLog log(forever ? (1u << 16) : static_cast<std::size_t>(config.count));
-  lola::bus::Writer<ProbeType> ping(ctx.participant(), lola::bus::topics::kProbePing, writer_profile(config));
+  lola::bus::Writer<ProbeType> ping(ctx.participant(), lola::bus::topics::kProbePing,
+                                    writer_profile(config));
   // Timestamp echoes on the receive thread, as the pong echoes: no extra wake-up measured.
   lola::bus::CallbackReader<ProbeType> echo(
       ctx.participant(), lola::bus::topics::kProbePong,
@@ -121,11 +124,11 @@ int run_ping(NodeContext& ctx, const ProbeConfig& config) {
   ctx.health().watch("ping", ping.counters());
   ctx.health().watch("pong", echo.counters());
 
-  const bool matched = lola::bus::wait_until(
-      [&] { return ping.matched() > 0 && echo.matched() > 0; },
-      std::chrono::duration_cast<std::chrono::nanoseconds>(
-          std::chrono::duration<double>(config.match_timeout_s)),
-      ctx.shutdown());
+  const bool matched =
+      lola::bus::wait_until([&] { return ping.matched() > 0 && echo.matched() > 0; },
+                            std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::duration<double>(config.match_timeout_s)),
+                            ctx.shutdown());
   if (ctx.shutdown().requested()) return 0;
   if (!matched) {
     lola::log::error("no pong matched within ", config.match_timeout_s, " s on domain ",
@@ -136,8 +139,10 @@ int run_ping(NodeContext& ctx, const ProbeConfig& config) {
   ctx.announce_ready();
 
   ProbeSample sample{};
-  lola::bus::PeriodicTimer timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz)));
-  const auto stats_every = static_cast<uint64_t>(std::max(1.0, config.stats_period_s * config.rate_hz));
+  lola::bus::PeriodicTimer timer(
+      std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config.rate_hz)));
+  const auto stats_every =
+      static_cast<uint64_t>(std::max(1.0, config.stats_period_s * config.rate_hz));
   uint64_t sent = 0;
   while (!ctx.shutdown().requested() && (forever || sent < static_cast<uint64_t>(config.count))) {
     timer.wait_next();
@@ -163,12 +168,14 @@ int run_ping(NodeContext& ctx, const ProbeConfig& config) {
   const auto measured = log.window(first, sent);
   std::vector<int64_t> rtt_ns;
   rtt_ns.reserve(measured.size());
-  for (const auto& m : measured) rtt_ns.push_back(m.second);
+  for (const auto& m : measured)
+    rtt_ns.push_back(m.second);
   write_result(config, sent, received, lola::probe::summarize(std::move(rtt_ns)), timer.overruns());
   if (!config.samples.empty()) {
     std::ofstream csv(config.samples);
     csv << "tick,rtt_us\n";
-    for (const auto& [tick, ns] : measured) csv << tick << "," << static_cast<double>(ns) / 1000.0 << "\n";
+    for (const auto& [tick, ns] : measured)
+      csv << tick << "," << static_cast<double>(ns) / 1000.0 << "\n";
     if (!csv) throw std::runtime_error(config.samples + ": cannot write the samples file");
   }
   return 0;
@@ -182,11 +189,14 @@ int main(int argc, char** argv) {
                            "Run one --role pong and one --role ping on the same domain.");
   ProbeConfig config;
   node.cli().add("--role", "ping|pong", "probe side", &config.role);
-  node.cli().add("--transport", "shm|udp", "shm: builtin transports, udp: UDPv4 only", &config.transport);
-  node.cli().add("--qos-profile", "realtime|lockstep|best_effort", "QoS of the probe topics", &config.qos);
+  node.cli().add("--transport", "shm|udp", "shm: builtin transports, udp: UDPv4 only",
+                 &config.transport);
+  node.cli().add("--qos-profile", "realtime|lockstep|best_effort", "QoS of the probe topics",
+                 &config.qos);
   node.cli().add("--rate", "HZ", "send rate (default 1000)", &config.rate_hz);
   node.cli().add("--count", "N", "samples to send, 0 = until SIGINT (default 5000)", &config.count);
-  node.cli().add("--warmup", "N", "samples left out of the statistics (default 100)", &config.warmup);
+  node.cli().add("--warmup", "N", "samples left out of the statistics (default 100)",
+                 &config.warmup);
   node.cli().add("--out", "FILE", "write the result as JSON", &config.out);
   node.cli().add("--samples", "FILE", "write every measured round trip as CSV", &config.samples);
   if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;

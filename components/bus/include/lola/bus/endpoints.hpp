@@ -1,23 +1,22 @@
 // Typed DataWriter / DataReader wrappers over the project's QoS profiles.
 //
 //   Writer<lola_msgs::msg::DeviceStatePubSubType> out(participant, topics::kDeviceState);
-//   Reader<lola_msgs::msg::JointCommandPubSubType> in(participant, topics::kDeviceCommand, shutdown);
-//   out.publish(state);
-//   if (in.wait_for_tick(k, 5ms, command) == WaitResult::kSample) ...
+//   Reader<lola_msgs::msg::JointCommandPubSubType> in(participant, topics::kDeviceCommand,
+//   shutdown); out.publish(state); if (in.wait_for_tick(k, 5ms, command) == WaitResult::kSample)
+//   ...
 //
 // Both count their statuses (EndpointCounters) for the node's Health report. A Reader is
 // used from one thread (the component's loop); its counters may be read from any thread.
 // Fixed-size messages are taken into preallocated samples: no allocation per sample.
 #pragma once
 
+#include <chrono>
+#include <cstdint>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-
-#include <chrono>
-#include <cstdint>
 #include <functional>
 #include <string>
 

@@ -4,7 +4,6 @@
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
-
 #include <string>
 
 #include "lola/bus/status.hpp"

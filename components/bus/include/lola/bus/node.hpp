@@ -6,7 +6,8 @@
 //     ThingConfig config;                       // defaults; --config FILE overrides them
 //     node.cli().add("--rate", "HZ", "send rate", &config.rate_hz);   // overrides the file
 //     if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;
-//     return node.run([&](lola::bus::NodeContext& ctx) { ...; ctx.announce_ready(); ...; return 0; });
+//     return node.run([&](lola::bus::NodeContext& ctx) { ...; ctx.announce_ready(); ...; return 0;
+//     });
 //   }
 //
 // Exit codes: 0 done, 1 bad config or a failure while running (message on stderr), 2 bad
@@ -38,7 +39,8 @@ namespace lola::bus {
 struct CommonOptions {
   std::string config_file;  // --config FILE: the node's YAML parameters (defaults if absent)
   int domain_id = -1;       // --domain N, else LOLA_DOMAIN, else 0
-  std::string qos_file;     // --qos FILE, else LOLA_QOS_FILE, else config/qos/lola_qos.xml of the source tree
+  std::string
+      qos_file;  // --qos FILE, else LOLA_QOS_FILE, else config/qos/lola_qos.xml of the source tree
   std::string participant_profile = "lola.participant";
   std::string log_level = "info";  // --log-level error|warn|info|debug
 };
@@ -108,7 +110,9 @@ class NodeMain {
   CommandLine& cli() { return cli_; }
   const CommonOptions& options() const { return options_; }
   /// Participant profile of the QoS file to use (default "lola.participant").
-  void set_participant_profile(std::string profile) { options_.participant_profile = std::move(profile); }
+  void set_participant_profile(std::string profile) {
+    options_.participant_profile = std::move(profile);
+  }
 
   /// Parses the command line and loads `config` from --config. Returns the exit code to
   /// leave main() with (0 after --help, 1 for a bad config, 2 for a bad command line), or

@@ -6,7 +6,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,10 +21,10 @@ class BusError : public std::runtime_error {
 };
 
 struct ParticipantOptions {
-  int domain_id = 0;            // DDS domain [0, 232]; one per graph run
-  std::string qos_file;         // the project's QoS XML (config/qos/lola_qos.xml)
+  int domain_id = 0;                         // DDS domain [0, 232]; one per graph run
+  std::string qos_file;                      // the project's QoS XML (config/qos/lola_qos.xml)
   std::string profile = "lola.participant";  // participant profile in qos_file
-  std::string name = "lola";    // participant name, shown by discovery tools
+  std::string name = "lola";                 // participant name, shown by discovery tools
 };
 
 /// Loads `path` into the participant factory once per process (later calls with the same

@@ -29,7 +29,8 @@ class PeriodicTimer {
       ++overruns_;
       next_ns_ = now;
     }
-    timespec ts{static_cast<time_t>(next_ns_ / 1000000000), static_cast<long>(next_ns_ % 1000000000)};
+    timespec ts{static_cast<time_t>(next_ns_ / 1000000000),
+                static_cast<long>(next_ns_ % 1000000000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
     next_ns_ += period_ns_;

@@ -2,13 +2,12 @@
 // every blocking wait of a node observes.
 #pragma once
 
-#include <fastdds/dds/core/condition/GuardCondition.hpp>
-#include <fastdds/dds/core/policy/QosPolicies.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -18,11 +17,13 @@ namespace lola::bus {
 /// Counters of one DataWriter or DataReader. Written by the middleware's listener thread,
 /// read by anyone (atomics, no lock).
 struct EndpointCounters {
-  std::atomic<int32_t> matched{0};            // currently matched remote endpoints
-  std::atomic<uint64_t> deadline_missed{0};   // offered (writer) or requested (reader) deadline misses
-  std::atomic<uint64_t> samples_lost{0};      // reader: samples known lost (sequence gaps)
+  std::atomic<int32_t> matched{0};  // currently matched remote endpoints
+  std::atomic<uint64_t> deadline_missed{
+      0};                                 // offered (writer) or requested (reader) deadline misses
+  std::atomic<uint64_t> samples_lost{0};  // reader: samples known lost (sequence gaps)
   std::atomic<uint64_t> samples_rejected{0};  // reader: samples refused for lack of resources
-  std::atomic<uint64_t> liveliness_lost{0};   // reader: a writer went not-alive; writer: own liveliness lost
+  std::atomic<uint64_t> liveliness_lost{
+      0};  // reader: a writer went not-alive; writer: own liveliness lost
   std::atomic<uint64_t> incompatible_qos{0};  // endpoints that could not match for QoS
   std::atomic<uint64_t> write_failures{0};    // writer: write() calls the middleware refused
 };

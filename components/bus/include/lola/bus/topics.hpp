@@ -15,7 +15,7 @@ struct TopicSpec {
 namespace profiles {
 inline constexpr const char* kParticipant = "lola.participant";         // SHM + UDPv4
 inline constexpr const char* kParticipantUdp = "lola.participant.udp";  // UDPv4 only
-inline constexpr const char* kStream = "lola.stream";         // 1 kHz, RELIABLE, KEEP_LAST 8
+inline constexpr const char* kStream = "lola.stream";               // 1 kHz, RELIABLE, KEEP_LAST 8
 inline constexpr const char* kStreamLatest = "lola.stream.latest";  // reader: newest only
 inline constexpr const char* kBestEffort = "lola.best_effort";
 inline constexpr const char* kLatched = "lola.latched";  // RELIABLE, TRANSIENT_LOCAL, last 1

@@ -108,7 +108,8 @@ class Reader {
                     std::is_same_v<T, std::string>) {
         if (!child.IsScalar())
           fail(line_of(child), key,
-               std::string("expected ") + type_name<T>() + ", got " + (child.IsMap() ? "a mapping" : "a list"));
+               std::string("expected ") + type_name<T>() + ", got " +
+                   (child.IsMap() ? "a mapping" : "a list"));
       }
       return child.as<T>();
     } catch (const YAML::Exception&) {
@@ -139,11 +140,16 @@ class Reader {
 
   template <class T>
   static const char* type_name() {
-    if constexpr (std::is_same_v<T, bool>) return "true or false";
-    else if constexpr (std::is_integral_v<T>) return "an integer";
-    else if constexpr (std::is_floating_point_v<T>) return "a number";
-    else if constexpr (std::is_same_v<T, std::string>) return "a string";
-    else return "a list";
+    if constexpr (std::is_same_v<T, bool>)
+      return "true or false";
+    else if constexpr (std::is_integral_v<T>)
+      return "an integer";
+    else if constexpr (std::is_floating_point_v<T>)
+      return "a number";
+    else if constexpr (std::is_same_v<T, std::string>)
+      return "a string";
+    else
+      return "a list";
   }
   static std::string number(double x);
 
