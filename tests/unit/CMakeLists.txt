@@ -1,2 +1,5 @@
 add_subdirectory(config)
 add_subdirectory(bus)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/model/CMakeLists.txt)
+  add_subdirectory(model)
+endif()
