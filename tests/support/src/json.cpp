@@ -26,9 +26,8 @@ class JsonParser {
   }
 
   void skip_space() {
-    while (position_ < text_.size() &&
-           (text_[position_] == ' ' || text_[position_] == '\t' || text_[position_] == '\n' ||
-            text_[position_] == '\r')) {
+    while (position_ < text_.size() && (text_[position_] == ' ' || text_[position_] == '\t' ||
+                                        text_[position_] == '\n' || text_[position_] == '\r')) {
       ++position_;
     }
   }
@@ -41,7 +40,8 @@ class JsonParser {
 
   void expect(char c) {
     skip_space();
-    if (position_ >= text_.size() || text_[position_] != c) fail(std::string("expected '") + c + "'");
+    if (position_ >= text_.size() || text_[position_] != c)
+      fail(std::string("expected '") + c + "'");
     ++position_;
   }
 
@@ -141,12 +141,26 @@ class JsonParser {
       if (position_ >= text_.size()) break;
       c = text_[position_++];
       switch (c) {
-        case '"': case '\\': case '/': out += c; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+        case '\\':
+        case '/':
+          out += c;
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           unsigned code = parse_hex4();
           if (code >= 0xD800 && code < 0xDC00 && consume("\\u")) {
@@ -155,7 +169,8 @@ class JsonParser {
           append_utf8(out, code);
           break;
         }
-        default: fail("bad escape");
+        default:
+          fail("bad escape");
       }
     }
     if (position_ >= text_.size()) fail("unterminated string");
@@ -167,7 +182,9 @@ class JsonParser {
   std::size_t position_ = 0;
 };
 
-Json Json::parse(std::string_view text) { return JsonParser(text).document(); }
+Json Json::parse(std::string_view text) {
+  return JsonParser(text).document();
+}
 
 void Json::expect(Type type, const char* what) const {
   if (type_ != type) throw std::runtime_error(std::string("JSON value is not ") + what);
@@ -191,7 +208,9 @@ double Json::as_number() const {
   return number_;
 }
 
-long long Json::as_int() const { return static_cast<long long>(as_number()); }
+long long Json::as_int() const {
+  return static_cast<long long>(as_number());
+}
 
 const std::string& Json::as_string() const {
   expect(Type::string, "a string");

@@ -46,13 +46,15 @@ std::vector<std::string> child_environment(const std::map<std::string, std::stri
     const std::string text(*entry);
     if (overrides.count(text.substr(0, text.find('='))) == 0) entries.push_back(text);
   }
-  for (const auto& [name, value] : overrides) entries.push_back(name + "=" + value);
+  for (const auto& [name, value] : overrides)
+    entries.push_back(name + "=" + value);
   return entries;
 }
 
 std::vector<char*> pointers(std::vector<std::string>& strings) {
   std::vector<char*> result;
-  for (auto& text : strings) result.push_back(text.data());
+  for (auto& text : strings)
+    result.push_back(text.data());
   result.push_back(nullptr);
   return result;
 }
@@ -102,7 +104,8 @@ Process::Process(const Options& options) : output_(std::make_unique<Output>()) {
   posix_spawnattr_setsigmask(&attributes, &none);
   sigset_t defaults;
   sigemptyset(&defaults);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGCHLD}) sigaddset(&defaults, sig);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGCHLD})
+    sigaddset(&defaults, sig);
   posix_spawnattr_setsigdefault(&attributes, &defaults);
 
   std::vector<std::string> argv = options.argv;
@@ -229,7 +232,8 @@ std::string Process::transcript() const {
   std::ostringstream text;
   for (int i = 0; i < 2; ++i) {
     text << (i == 0 ? "--- stdout ---\n" : "--- stderr ---\n");
-    for (const auto& line : output_->lines[i]) text << line << '\n';
+    for (const auto& line : output_->lines[i])
+      text << line << '\n';
     if (!output_->partial[i].empty()) text << output_->partial[i] << '\n';
   }
   return text.str();
@@ -243,8 +247,10 @@ RunResult run(const Process::Options& options, Milliseconds timeout) {
     kill(-process.pid(), SIGKILL);
     process.wait(Milliseconds(5000));
   }
-  for (const auto& line : process.lines(Stream::out)) result.out += line + '\n';
-  for (const auto& line : process.lines(Stream::err)) result.err += line + '\n';
+  for (const auto& line : process.lines(Stream::out))
+    result.out += line + '\n';
+  for (const auto& line : process.lines(Stream::err))
+    result.err += line + '\n';
   return result;
 }
 

@@ -1,0 +1,277 @@
+"""compose: starts, watches and stops a graph of processes (see deploy/README.md).
+
+Run by deploy/compose with /usr/bin/python3; needs only the standard library and python3-yaml.
+"""
+
+import argparse
+import importlib.util
+import os
+import signal
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GRAPHS_DIR = os.path.join(ROOT, "deploy", "graphs")
+DEFAULT_GRAPH = os.path.join(GRAPHS_DIR, "probe.yaml")
+MAX_DOMAIN = 232  # the highest domain id of the default RTPS port mapping
+
+if importlib.util.find_spec("yaml") is None:
+    sys.exit("compose: python3-yaml is missing: run deploy/setup "
+             "(or: sudo apt-get install python3-yaml)")
+
+import demo  # noqa: E402
+import graph  # noqa: E402
+import runs  # noqa: E402
+import supervisor  # noqa: E402
+
+
+def bin_dir():
+    return os.path.abspath(os.environ.get("LOLA_BIN_DIR") or os.path.join(ROOT, "build", "bin"))
+
+
+def runs_dir(args):
+    return os.path.abspath(args.runs_dir or os.path.join(ROOT, "runs"))
+
+
+# --- verbs ----------------------------------------------------------------------------------
+
+def cmd_demo(args):
+    return demo.run(root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args))
+
+
+def cmd_up(args):
+    loaded = graph.load(_graph_path(args.graph), dict(args.var))
+    domain = args.domain
+    if domain is None and os.environ.get("LOLA_DOMAIN"):
+        try:
+            domain = _domain_id(os.environ["LOLA_DOMAIN"], "LOLA_DOMAIN")
+        except argparse.ArgumentTypeError as error:
+            raise runs.RunError(str(error)) from None
+    outcome, _ = supervisor.run_graph(loaded, root=ROOT, bin_dir=bin_dir(),
+                                      runs_dir=runs_dir(args), domain=domain,
+                                      run_id=args.run_id)
+    return outcome.exit_code
+
+
+def cmd_down(args):
+    run_dir = runs.find_run(runs_dir(args), args.run_id)
+    print(runs.request(run_dir, {"verb": "down"})["message"])
+    deadline = time.monotonic() + 60  # a few components x the 10 s SIGINT/SIGTERM/SIGKILL
+    while runs.is_live(run_dir):
+        if time.monotonic() > deadline:
+            raise runs.RunError(f"run {os.path.basename(run_dir)} is still stopping after 60 s")
+        time.sleep(0.1)
+    state = runs.read_state(run_dir)
+    print(f"run {state['run_id']} ended, exit code {state['exit_code']}: {state['reason']}")
+    return 0
+
+
+def cmd_ps(args):
+    run_dir = runs.find_run(runs_dir(args), args.run_id, live=False)
+    try:
+        state = runs.request(run_dir, {"verb": "ps"})["state"]
+        status = "live"
+    except runs.RunError:
+        state = runs.read_state(run_dir)
+        status = (f"ended, exit code {state['exit_code']}: {state['reason']}"
+                  if state["state"] == "ended" else "compose was killed; the state is its last")
+    print(f"run {state['run_id']} ({status})")
+    print(f"graph {state['graph']}, DDS domain {state['domain']}")
+    rows = [("NAME", "STATE", "PID", "RESTARTS", "UP", "LAST EXIT")]
+    now = time.time()
+    for name, component in state["components"].items():
+        up = (f"{now - component['started_at']:.1f} s"
+              if component["pid"] and component["started_at"] else "-")
+        rows.append((name, component["state"], str(component["pid"] or "-"),
+                     str(component["restarts"]), up, _describe_exit(component["exits"])))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    for row in rows:
+        print("  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip())
+    return 0
+
+
+def cmd_logs(args):
+    run_dir = runs.find_run(runs_dir(args), args.run_id, live=False)
+    components = runs.read_state(run_dir)["components"]
+    if args.name not in components:
+        raise runs.RunError(f"no component '{args.name}' in run {os.path.basename(run_dir)} "
+                            f"(it has {', '.join(components)})")
+    with open(os.path.join(run_dir, f"{args.name}.log"), encoding="utf-8",
+              errors="replace") as log:
+        sys.stdout.write(log.read())
+        if not args.follow:
+            return 0
+        next_check = 0.0
+        try:
+            while True:
+                chunk = log.read()
+                if chunk:
+                    sys.stdout.write(chunk)
+                    continue
+                if time.monotonic() >= next_check:
+                    if not runs.is_live(run_dir):
+                        sys.stdout.write(log.read())
+                        return 0
+                    next_check = time.monotonic() + 1.0
+                time.sleep(0.1)
+        except KeyboardInterrupt:
+            return 0
+
+
+def cmd_kill(args):
+    run_dir = runs.find_run(runs_dir(args), args.run_id)
+    reply = runs.request(run_dir, {"verb": "kill", "name": args.name, "signal": args.signal})
+    return _report(reply)
+
+
+def cmd_restart(args):
+    run_dir = runs.find_run(runs_dir(args), args.run_id)
+    reply = runs.request(run_dir, {"verb": "restart", "name": args.name})
+    if _report(reply) != 0:
+        return 1
+    # Wait until the new process is ready (or has ended), so scripts can go on from here.
+    # The new process is the one with a restart count of `starts` (the count before it).
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        state = runs.read_state(run_dir)
+        component = state["components"][args.name]
+        if (component["restarts"] >= reply["starts"]
+                and component["state"] in ("ready", "exited", "failed")):
+            print(f"{args.name}: {component['state']}, pid {component['pid'] or '-'}")
+            return 0 if component["state"] != "failed" else 1
+        if state["state"] != "running":
+            raise runs.RunError(f"the graph stopped before {args.name} was ready: "
+                                f"{state['reason']}")
+        time.sleep(0.05)
+    raise runs.RunError(f"{args.name} is not ready 60 s after the restart")
+
+
+# --- helpers --------------------------------------------------------------------------------
+
+def _graph_path(name):
+    """A path, or the name of a graph in deploy/graphs ("probe")."""
+    if not os.path.exists(name):
+        candidate = os.path.join(GRAPHS_DIR, f"{name}.yaml")
+        if os.path.exists(candidate):
+            return candidate
+    return name
+
+
+def _report(reply):
+    if not reply.get("ok"):
+        print(f"compose: {reply['error']}", file=sys.stderr)
+        return 1
+    print(reply["message"])
+    return 0
+
+
+def _describe_exit(exits):
+    if not exits:
+        return "-"
+    last = exits[-1]
+    if last.get("error"):
+        return last["error"]
+    return f"code {last['code']}" if last["code"] is not None else last["signal"]
+
+
+def _domain_id(text, what="--domain"):
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= MAX_DOMAIN:
+        raise argparse.ArgumentTypeError(f"{what}: '{text}' is not a domain id 0..{MAX_DOMAIN}")
+    return value
+
+
+def _key_value(text):
+    key, separator, value = text.partition("=")
+    if not separator or not key:
+        raise argparse.ArgumentTypeError(f"'{text}' is not KEY=VALUE")
+    return key, value
+
+
+def _signal_name(text):
+    name = text.upper()
+    if name.isdigit():
+        try:
+            return signal.Signals(int(name)).name
+        except ValueError:
+            pass
+    elif not name.startswith("SIG"):
+        name = "SIG" + name
+    if name not in signal.Signals.__members__:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a signal name (KILL, TERM, INT...)")
+    return name
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="compose",
+        description="Starts, watches and stops a graph of processes. See deploy/README.md.")
+    verbs = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
+
+    run_options = argparse.ArgumentParser(add_help=False)
+    run_options.add_argument("--runs-dir", metavar="DIR",
+                             help="where the run directories are (default: runs/)")
+    run_options.add_argument("--run-id", metavar="ID",
+                             help="which run (default: the newest live one)")
+
+    demo_verb = verbs.add_parser(
+        "demo", help="run the bus probe over SHM, then UDP, and print its latency")
+    demo_verb.add_argument("--runs-dir", metavar="DIR",
+                           help="where to put the run directories (default: runs/)")
+
+    up = verbs.add_parser("up", help="run a graph in the foreground until it ends or Ctrl-C")
+    up.add_argument("--graph", default=DEFAULT_GRAPH, metavar="FILE",
+                    help="graph file, or the name of one in deploy/graphs (default: probe)")
+    up.add_argument("--domain", type=_domain_id, metavar="N",
+                    help="DDS domain id (default: $LOLA_DOMAIN, else a free one)")
+    up.add_argument("--var", type=_key_value, action="append", default=[], metavar="KEY=VALUE",
+                    help="override a var of the graph (repeatable)")
+    up.add_argument("--runs-dir", metavar="DIR",
+                    help="where to create the run directory (default: runs/)")
+    up.add_argument("--run-id", metavar="ID",
+                    help="name of the run directory (default: time, graph name, random)")
+
+    verbs.add_parser("down", parents=[run_options], help="stop a running graph")
+    verbs.add_parser("ps", parents=[run_options], help="show the components of a run")
+    logs = verbs.add_parser("logs", parents=[run_options], help="print a component's log")
+    logs.add_argument("name", metavar="NAME")
+    logs.add_argument("-f", "--follow", action="store_true", help="keep printing new lines")
+    kill = verbs.add_parser("kill", parents=[run_options],
+                            help="send a signal to a component (fault injection)")
+    kill.add_argument("name", metavar="NAME")
+    kill.add_argument("--signal", type=_signal_name, default="SIGKILL", metavar="SIG",
+                      help="signal name or number (default: KILL)")
+    restart = verbs.add_parser("restart", parents=[run_options],
+                               help="stop a component and start it again")
+    restart.add_argument("name", metavar="NAME")
+    return parser
+
+
+VERBS = {"demo": cmd_demo, "up": cmd_up, "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
+         "kill": cmd_kill, "restart": cmd_restart}
+
+
+def main(argv):
+    args = build_parser().parse_args(argv)
+    # Children's lines must reach a pipe (a test, `tee`) as they come, not in 8 kB blocks.
+    sys.stdout.reconfigure(line_buffering=True)
+    try:
+        return VERBS[args.verb](args)
+    except graph.GraphError as error:
+        print(error, file=sys.stderr)
+        count = len(error.problems)
+        print(f"compose: {count} problem{'s' if count > 1 else ''} in the graph; "
+              "nothing was started", file=sys.stderr)
+        return 1
+    except runs.RunError as error:
+        print(f"compose: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:  # Ctrl-C outside a run (a run handles SIGINT itself)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

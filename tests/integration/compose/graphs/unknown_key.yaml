@@ -1,0 +1,5 @@
+name: unknown-key
+components:
+  pong:
+    executable: /bin/true
+    restrat: {policy: always}

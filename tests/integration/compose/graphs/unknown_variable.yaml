@@ -1,0 +1,6 @@
+name: unknown-variable
+vars: {transport: shm}
+components:
+  pong:
+    executable: /bin/true
+    args: [--transport, "${transprot}"]
