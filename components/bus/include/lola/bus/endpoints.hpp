@@ -40,6 +40,23 @@ bool wait_until(Predicate done, std::chrono::nanoseconds timeout, ShutdownSignal
   return true;
 }
 
+/// A DataReader on `topic` with `profile` (default: the topic's reader profile); throws
+/// BusError naming the topic and profile if Fast DDS refuses it.
+template <class PubSubType>
+eprosima::fastdds::dds::DataReader* create_reader(
+    Participant& participant, const TopicSpec& topic, const char* profile,
+    eprosima::fastdds::dds::DataReaderListener* listener,
+    const eprosima::fastdds::dds::StatusMask& mask) {
+  auto* dds_topic = participant.topic<PubSubType>(topic.name);
+  const std::string profile_name = profile ? profile : topic.reader_profile;
+  auto* reader = participant.subscriber()->create_datareader_with_profile(dds_topic, profile_name,
+                                                                          listener, mask);
+  if (!reader)
+    throw BusError("cannot create a reader on " + std::string(topic.name) + " with profile '" +
+                   profile_name + "' (unknown profile, or its QoS is inconsistent)");
+  return reader;
+}
+
 template <class PubSubType>
 class Writer {
  public:
@@ -87,13 +104,8 @@ class Reader {
   Reader(Participant& participant, const TopicSpec& topic, ShutdownSignal& shutdown,
          const char* profile = nullptr)
       : participant_(participant), shutdown_(shutdown), listener_(topic.name, counters_) {
-    auto* dds_topic = participant.topic<PubSubType>(topic.name);
-    const std::string profile_name = profile ? profile : topic.reader_profile;
-    reader_ = participant.subscriber()->create_datareader_with_profile(
-        dds_topic, profile_name, &listener_, CountingReaderListener::mask());
-    if (!reader_)
-      throw BusError("cannot create a reader on " + std::string(topic.name) + " with profile '" +
-                     profile_name + "' (unknown profile, or its QoS is inconsistent)");
+    reader_ = create_reader<PubSubType>(participant, topic, profile, &listener_,
+                                        CountingReaderListener::mask());
     reader_->get_statuscondition().set_enabled_statuses(
         eprosima::fastdds::dds::StatusMask::data_available());
     waitset_.attach_condition(reader_->get_statuscondition());
@@ -197,14 +209,9 @@ class CallbackReader {
   CallbackReader(Participant& participant, const TopicSpec& topic, Callback callback,
                  const char* profile = nullptr)
       : participant_(participant), listener_(topic.name, counters_, std::move(callback)) {
-    auto* dds_topic = participant.topic<PubSubType>(topic.name);
-    const std::string profile_name = profile ? profile : topic.reader_profile;
-    reader_ = participant.subscriber()->create_datareader_with_profile(
-        dds_topic, profile_name, &listener_,
+    reader_ = create_reader<PubSubType>(
+        participant, topic, profile, &listener_,
         CountingReaderListener::mask() << eprosima::fastdds::dds::StatusMask::data_available());
-    if (!reader_)
-      throw BusError("cannot create a reader on " + std::string(topic.name) + " with profile '" +
-                     profile_name + "' (unknown profile, or its QoS is inconsistent)");
   }
   ~CallbackReader() { participant_.subscriber()->delete_datareader(reader_); }
   CallbackReader(const CallbackReader&) = delete;
