@@ -1,0 +1,5 @@
+add_executable(command_check_test command_check_test.cpp)
+target_link_libraries(command_check_test PRIVATE lola_device GTest::gtest GTest::gtest_main)
+target_compile_definitions(command_check_test PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lola_target_warnings(command_check_test)
+gtest_discover_tests(command_check_test PROPERTIES LABELS unit TIMEOUT 30)
