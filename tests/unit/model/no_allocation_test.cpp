@@ -1,0 +1,130 @@
+// The per-tick calls of lola_model allocate nothing. This executable replaces malloc, calloc,
+// realloc and the aligned allocators (forwarding to glibc's) and counts the calls made while a
+// tick runs: operator new alone would miss Eigen, whose heap memory comes from std::malloc.
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <new>
+
+#include "lola/model/kinematics.hpp"
+#include "lola/model/robot_description.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void note_allocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+
+/// Keeps the compiler from eliding an allocation whose memory is otherwise unused.
+void escape(const void* pointer) {
+  asm volatile("" : : "g"(pointer) : "memory");
+}
+
+/// Counts the heap allocations made during its lifetime.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~AllocationCounter() { g_counting = false; }
+  long count() const { return g_allocations.load(); }
+};
+
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  note_allocation();
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) {
+  note_allocation();
+  *pointer = __libc_memalign(alignment, size);
+  return *pointer ? 0 : ENOMEM;
+}
+}
+
+namespace lola::model {
+namespace {
+
+TEST(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
+  long count = 0;
+  {
+    AllocationCounter counter;
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(100);
+    escape(v.data());
+    auto* p = new int(3);
+    escape(p);
+    delete p;
+    count = counter.count();
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(NoAllocation, PerTickCalls) {
+  const Robot robot = load_robot(std::string(LOLA_ROBOT_DIR) + "/lola.urdf",
+                                 std::string(LOLA_ROBOT_DIR) + "/lola.yaml");
+  const Model& model = robot.model;
+  const auto& soles = robot.description.sole_frames;
+  // Everything a 1 kHz loop holds, allocated before it starts.
+  Data data(model);
+  Eigen::VectorXd q = robot.description.nominal_posture();
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  Eigen::MatrixXd frame_jacobian_matrix(6, model.velocity_count());
+  Eigen::MatrixXd com_jacobian_matrix(3, model.velocity_count());
+  const FrameIndex sole = soles[kLeft];
+  const FrameIndex fts = robot.description.fts_frames[kRight];
+  const JointIndex knee = model.joint_index("l_knee");
+  double sink = 0.0;
+
+  AllocationCounter counter;
+  for (int tick = 0; tick < 100; ++tick) {
+    q[knee] = 0.7 + 1e-3 * tick;
+    base.translation().z() = 1.0 + 1e-4 * tick;
+    forward_kinematics(model, data, base, q);
+    frame_jacobian(model, data, sole, frame_jacobian_matrix);
+    com_jacobian(model, data, com_jacobian_matrix);
+    sink += subtree_mass_properties(model, data, fts).mass;
+    sink += joint_outboard_inertia(model, data, knee);
+    sink += stance_base_pose(model, data, q, soles[kLeft], soles[kRight]).translation().z();
+    // q passed as a Map over a plain array, as a bus message's joint array would be
+    const Eigen::Map<const Eigen::VectorXd> mapped(q.data(), q.size());
+    forward_kinematics(model, data, base, mapped);
+  }
+  const long allocations = counter.count();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(sink, 0.0);
+}
+
+}  // namespace
+}  // namespace lola::model
