@@ -6,7 +6,10 @@
 // One step() is one device tick (1 ms, the control period): the drives' PD law and Bullet
 // run `physics_substeps` substeps of 1 ms / physics_substeps each (explicit PD at the
 // substep rate; see config/sim.yaml for why and tests/unit/sim for the stability test on the
-// light links). Sensors are sampled at the end of the tick.
+// light links). Sensors are sampled at the end of the tick; a reading that needs a rate of
+// change (accelerometer, FTS inertia term) or a force (contact, drive torque) is its mean over
+// the tick, i.e. the momentum change or impulse of the tick divided by tick_s.
+// simulator/README.md describes the physics and its choices.
 //
 // Inputs:  set_targets() — drive mode and joint set points, held until the next call;
 //          add_push()    — an external force at a point of a link, from a tick for a duration.
@@ -62,6 +65,7 @@ struct SimulationConfig {
   double gravity = 9.81;        // [m/s^2] along -z; 0 for momentum tests
   uint64_t seed = 1;            // sensor noise seed; same seed, same readings
   bool sensor_noise = true;     // false: readings = physics, no noise and no bias
+  double coulomb_smoothing_velocity = 0.05;  // joint speed where Coulomb friction reaches 76% [rad/s]
   TerrainConfig terrain;
   FallDetection fall;
   template <class V>
@@ -71,6 +75,8 @@ struct SimulationConfig {
     v.field("gravity", gravity, "[m/s^2]", config::Range{0.0, 20.0});
     v.field("seed", seed, "sensor noise seed");
     v.field("sensor_noise", sensor_noise, "add noise and bias to the readings");
+    v.field("coulomb_smoothing_velocity", coulomb_smoothing_velocity,
+            "Coulomb friction = c tanh(qdot / this) [rad/s]", config::Range{1e-4, 1.0});
     v.section("terrain", terrain);
     v.section("fall", fall);
   }
@@ -95,14 +101,26 @@ struct SensorReadings {
   uint64_t tick = 0;
   Eigen::VectorXd joint_position;  // [rad], Model joint order
   Eigen::VectorXd joint_velocity;  // [rad/s]
-  Eigen::VectorXd joint_torque;    // drive torque applied [N m]
+  Eigen::VectorXd joint_torque;    // motor torque at the joint, mean over the tick [N m]
+                                   // (joint friction acts on top of it, as on the robot)
+  Eigen::Array<bool, Eigen::Dynamic, 1> joint_at_limit;  // during the tick the drive was at its
+                                   // torque or speed limit, or the joint on its end stop
   Eigen::Quaterniond imu_orientation = Eigen::Quaterniond::Identity();  // IMU frame in world
   Eigen::Vector3d imu_angular_velocity = Eigen::Vector3d::Zero();      // IMU frame [rad/s]
   Eigen::Vector3d imu_linear_acceleration = Eigen::Vector3d::Zero();   // specific force, IMU frame [m/s^2]
-  std::array<Wrench, 2> foot_wrench;  // FTS reading in each sensor frame [kLeft, kRight]
+  // FTS reading in each sensor frame [kLeft, kRight]: the wrench the foot (the sensor's body
+  // and what it carries) exerts on the leg above, torque about the sensor origin. Standing,
+  // force.z > 0: the contact force below minus the weight (and inertia) of the foot.
+  std::array<Wrench, 2> foot_wrench;
 };
 
-/// The exact state (GroundTruth content).
+/// The exact state (GroundTruth content). Forces are means over the last tick.
+///
+/// Inclination of the upper body: the tilt of the base frame's z axis z_B = R_WB e_z against
+/// gravity, about world x and y: inclination = [atan2(-z_B.y, z_B.z), atan2(z_B.x, z_B.z)]
+/// (a rotation by phi about world x alone gives [phi, 0], about world y alone [0, phi]; yaw
+/// does not enter). inclination_rate is its exact time derivative at the base's angular
+/// velocity (zdot_B = w_B x z_B).
 struct TruthState {
   uint64_t tick = 0;
   Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();  // X_WB
@@ -114,8 +132,10 @@ struct TruthState {
   Eigen::Vector2d inclination_rate = Eigen::Vector2d::Zero();  // [rad/s]
   std::array<Eigen::Vector3d, 2> sole_position;   // sole frame origins, world [m]
   std::array<Eigen::Vector3d, 2> contact_force;   // total ground force on each foot, world [N]
+  std::array<Eigen::Vector3d, 2> contact_torque;  // its moment about the sole origin, world [N m]
   Eigen::Vector3d linear_momentum = Eigen::Vector3d::Zero();  // total, world [kg m/s]
   Eigen::Vector3d push_force = Eigen::Vector3d::Zero();       // external force acting now [N]
+  double kinetic_energy = 0.0;                                // of all bodies [J]
   bool non_foot_contact = false;  // a body other than the feet touches the ground
   bool fallen = false;            // FallDetection, or non_foot_contact
 };
@@ -139,9 +159,12 @@ class RobotSimulation {
   RobotSimulation& operator=(const RobotSimulation&) = delete;
 
   /// Back to tick 0: joints at q (Model joint order), zero velocity, the base placed so that
-  /// both soles rest on the ground (model::stance_base_pose), drives holding q, pushes cleared,
-  /// the noise generator reseeded.
+  /// both soles rest on the ground (model::stance_base_pose, lowered by the soles' static
+  /// sinkage under the robot's weight), drives holding q, pushes cleared, the noise generator
+  /// reseeded. Throws std::invalid_argument if q has the wrong size or is not finite.
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// The same with the base at X_WB (e.g. in the air, lying on the ground: for tests).
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Isometry3d& base_pose);
 
   /// Drive mode and set points from the next substep on (sizes: Model::joint_count()).
   /// The caller (the device node) has checked them; out-of-range values are still clamped
@@ -149,7 +172,9 @@ class RobotSimulation {
   void set_targets(DriveMode mode, const Eigen::Ref<const Eigen::VectorXd>& position,
                    const Eigen::Ref<const Eigen::VectorXd>& velocity);
 
-  /// Queues a push; throws std::invalid_argument if the link is unknown.
+  /// Queues a push; throws std::invalid_argument if the link is unknown or a value is not
+  /// finite. Pushes add up while they overlap; a push that started in the past acts for what
+  /// remains of it.
   void add_push(const Push& push);
 
   /// Advances one tick (all substeps); then readings() and truth() are those of tick()+1.
