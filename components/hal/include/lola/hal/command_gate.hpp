@@ -1,0 +1,74 @@
+// The hal's output side: what reaches device/command.
+//
+// Every control/joint_command passes lola::device::CommandChecker (finite, mode, fresh tick,
+// position and velocity limits) and a rate-of-change check against the last forwarded set
+// point (a jump no drive could follow is a fault upstream, not a command). A rejected
+// command is never forwarded.
+//
+// The controller watchdog runs at each device tick: once the controller has sent a first
+// command, a tick without one is a miss; for up to `extrapolate_ticks` misses the gate
+// forwards the last command extrapolated with its velocity (a late controller rides through),
+// then MODE_HOLD, then after `damp_after_s` MODE_DAMP (DESIGN.md section 8).
+// No DDS, no allocation per command.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "lola/config/config.hpp"
+#include "lola/device/command_check.hpp"
+
+namespace lola::hal {
+
+struct CommandGateConfig {
+  device::CommandCheckConfig check;
+  double max_step_factor =
+      2.0;  // accepted |q_d - q_d,last| <= this x speed limit x elapsed ticks x dt ...
+  double max_step_margin = 0.005;  // ... + this [rad]
+  int extrapolate_ticks = 5;       // misses ridden through by extrapolation before holding [ticks]
+  double damp_after_s = 1.0;       // no controller command for this long: damp [s]
+  template <class V>
+  void visit(V& v) {
+    v.section("check", check, "limits, finiteness, freshness");
+    v.field("max_step_factor", max_step_factor, "x speed limit per tick",
+            config::Range{1.0, 100.0});
+    v.field("max_step_margin", max_step_margin, "[rad]", config::Range{0.0, 0.5});
+    v.field("extrapolate_ticks", extrapolate_ticks, "[ticks]", config::Range{0, 1000});
+    v.field("damp_after_s", damp_after_s, "[s]", config::Range{0.001, 60.0});
+  }
+};
+
+/// What the gate does at a device tick without a controller command.
+enum class GateMode { kIdle, kForwarding, kExtrapolating, kHolding, kDamping };
+const char* gate_mode_name(GateMode mode);
+
+class CommandGate {
+ public:
+  CommandGate(const model::Model& model, const CommandGateConfig& config, double tick_s);
+
+  /// A controller command at device tick `now` (the tick of the newest device sample + 1).
+  /// Returns the check; when ok(), `out` holds what to forward.
+  device::CommandCheck accept(const device::JointSetpoints& in, uint64_t now,
+                              device::JointSetpoints& out);
+
+  /// At a new device sample of tick `state_tick`: if the controller missed the command for
+  /// it, fills `out` with the gate's own command for state_tick + 1 and returns true.
+  bool on_device_tick(uint64_t state_tick, device::JointSetpoints& out);
+
+  GateMode mode() const { return mode_; }
+  uint64_t misses() const { return misses_; }
+  /// Forget the controller (e.g. the device restarted): idle until a new first command.
+  void reset() { mode_ = GateMode::kIdle; }
+
+ private:
+  device::CommandChecker checker_;
+  CommandGateConfig config_;
+  double tick_s_;
+  uint64_t damp_ticks_;
+  Eigen::VectorXd velocity_limit_;
+  device::JointSetpoints last_;  // last forwarded controller command
+  GateMode mode_ = GateMode::kIdle;
+  uint64_t misses_ = 0;
+};
+
+}  // namespace lola::hal

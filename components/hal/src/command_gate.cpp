@@ -1,0 +1,87 @@
+#include "lola/hal/command_gate.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace lola::hal {
+
+const char* gate_mode_name(GateMode mode) {
+  switch (mode) {
+    case GateMode::kIdle:
+      return "idle";
+    case GateMode::kForwarding:
+      return "forwarding";
+    case GateMode::kExtrapolating:
+      return "extrapolating";
+    case GateMode::kHolding:
+      return "holding";
+    case GateMode::kDamping:
+      return "damping";
+  }
+  return "?";
+}
+
+CommandGate::CommandGate(const model::Model& model, const CommandGateConfig& config, double tick_s)
+    : checker_(model, config.check),
+      config_(config),
+      tick_s_(tick_s),
+      damp_ticks_(static_cast<uint64_t>(std::llround(config.damp_after_s / tick_s))) {
+  const int n = model.joint_count();
+  velocity_limit_.resize(n);
+  for (int j = 0; j < n; ++j)
+    velocity_limit_[j] = model.joints()[j].limits.velocity;
+  last_.position = Eigen::VectorXd::Zero(n);
+  last_.velocity = Eigen::VectorXd::Zero(n);
+}
+
+device::CommandCheck CommandGate::accept(const device::JointSetpoints& in, uint64_t now,
+                                         device::JointSetpoints& out) {
+  device::CommandCheck check = checker_.check(in, now, out);
+  if (!check.ok()) return check;
+  if (mode_ == GateMode::kForwarding || mode_ == GateMode::kExtrapolating) {
+    // Only against a command the drives are still following; after a hold or damp the
+    // controller resynchronizes to the measured posture, which the device checks.
+    const double ticks = static_cast<double>(out.tick > last_.tick ? out.tick - last_.tick : 1);
+    for (int j = 0; j < out.position.size(); ++j) {
+      const double step = std::abs(out.position[j] - last_.position[j]);
+      const double allowed =
+          config_.max_step_factor * velocity_limit_[j] * tick_s_ * ticks + config_.max_step_margin;
+      if (step > allowed) {
+        device::CommandCheck c;
+        c.verdict = device::CommandVerdict::kRejected;
+        std::snprintf(c.reason.data(), c.reason.size(),
+                      "joint %d jumps %.4f rad in %.0f ticks (at most %.4f)", j, step, ticks,
+                      allowed);
+        return c;
+      }
+    }
+  }
+  last_ = out;
+  mode_ = GateMode::kForwarding;
+  misses_ = 0;
+  return check;
+}
+
+bool CommandGate::on_device_tick(uint64_t state_tick, device::JointSetpoints& out) {
+  if (mode_ == GateMode::kIdle) return false;  // no controller yet: the device holds its posture
+  if (last_.tick > state_tick) return false;   // the command for state_tick + 1 is already there
+  const uint64_t silent = state_tick + 1 - last_.tick;
+  ++misses_;
+  out.tick = state_tick + 1;
+  out.state_tick = state_tick;
+  out.velocity = last_.velocity;
+  if (silent <= static_cast<uint64_t>(config_.extrapolate_ticks)) {
+    mode_ = GateMode::kExtrapolating;
+    out.mode = static_cast<uint8_t>(device::DriveCommandMode::kPosition);
+    out.position = last_.position + last_.velocity * (tick_s_ * static_cast<double>(silent));
+  } else {
+    mode_ = silent >= damp_ticks_ ? GateMode::kDamping : GateMode::kHolding;
+    out.mode = static_cast<uint8_t>(mode_ == GateMode::kDamping ? device::DriveCommandMode::kDamp
+                                                                : device::DriveCommandMode::kHold);
+    out.position = last_.position;
+    out.velocity.setZero();
+  }
+  return true;
+}
+
+}  // namespace lola::hal

@@ -1,0 +1,5 @@
+add_executable(hal_test hal_test.cpp)
+target_link_libraries(hal_test PRIVATE lola_hal_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hal_test PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lola_target_warnings(hal_test)
+gtest_discover_tests(hal_test PROPERTIES LABELS unit TIMEOUT 30)
