@@ -30,6 +30,8 @@ namespace {
 using namespace std::chrono_literals;
 namespace valid = lola_msgs::msg::SensorState_Constants;
 
+constexpr uint64_t kRestartTicks = 50;
+
 bool worth_logging(int64_t count) {
   while (count >= 10 && count % 10 == 0)
     count /= 10;
@@ -122,8 +124,9 @@ class HalNode {
 
   int run() {
     // READY once the device is heard: the consumers of `sensors` can start.
-    while (!ctx_.shutdown().requested() && !have_sample())
-      ctx_.shutdown().wait_for(5ms);
+    while (!have_sample()) {
+      if (ctx_.shutdown().wait_for(5ms)) return 0;
+    }
     ctx_.announce_ready();
     while (!ctx_.shutdown().wait_for(5ms))
       update_health();
@@ -139,7 +142,8 @@ class HalNode {
   void on_device_state(const lola_msgs::msg::DeviceState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     from_message(m, raw_);
-    if (have_sample_ && raw_.tick < sample_.tick && sample_.tick - raw_.tick > 1000) {
+    // Far behind the last tick: the device restarted (a reordered sample is only a few behind).
+    if (have_sample_ && raw_.tick + kRestartTicks < sample_.tick) {
       log::warn("device tick went back from ", sample_.tick, " to ", raw_.tick,
                 ": device restarted, resynchronizing");
       converter_.reset();
