@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test domain ids (each ctest test runs in its own process, in parallel with others):
-#   101-119 tests/unit/bus, 120-129 tests/integration/bus, 130-149 tests/integration/sim,
+#   101-119 tests/unit/bus, 120-129 tests/integration/bus, 130-139 tests/integration/sim, 140-149 tests/integration/hal,
 #   150-199 tests/integration/compose; compose allocates 10-99 for runs without --domain.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/support/CMakeLists.txt)
   add_subdirectory(support)
