@@ -4,7 +4,7 @@
 name: sim_stand
 description: "lola_sim alone, realtime, drives holding the nominal posture"
 vars:
-  mode: --realtime   # or --lockstep (then it advances only on lockstep timeouts)
+  mode: --realtime   # --lockstep waits for a controller (a device/command writer) to start
 components:
   sim:
     executable: lola_sim

@@ -60,6 +60,7 @@ class SimulatorNode {
   int run() {
     ctx_.health().set_state(bus::HealthState::kOk, lockstep_ ? "lockstep" : "realtime");
     ctx_.announce_ready();
+    if (lockstep_ && !wait_for_controller()) return 0;
     bus::PeriodicTimer timer(
         std::chrono::nanoseconds(static_cast<int64_t>(config_.physics.tick_s * 1e9)));
     publish();
@@ -86,6 +87,17 @@ class SimulatorNode {
   }
 
  private:
+  /// Lockstep starts once a controller and a state reader are matched: tick 0 then reaches
+  /// them (a VOLATILE sample written before the match would be lost, and the run with it).
+  bool wait_for_controller() {
+    log::info("lockstep: waiting for a device/command writer and a device/state reader");
+    while (state_out_.matched() == 0 || commands_.matched() == 0) {
+      if (ctx_.shutdown().wait_for(5ms)) return false;
+    }
+    log::info("lockstep: controller matched, starting at tick ", sim_.tick());
+    return true;
+  }
+
   int64_t stamp_ns(uint64_t tick) const {
     return static_cast<int64_t>(
         std::llround(static_cast<double>(tick) * config_.physics.tick_s * 1e9));
