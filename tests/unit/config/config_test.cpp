@@ -151,6 +151,53 @@ TEST(Config, SaveThenLoadGivesTheSameValues) {
   EXPECT_EQ(lola::config::to_yaml(back), text);
 }
 
+struct Push {
+  double start_s = 0.0;
+  std::vector<double> force{0.0, 0.0, 0.0};
+  template <class V>
+  void visit(V& v) {
+    v.required("start_s", start_s, "[s]", Range{0.0, 1e4});
+    v.field("force", force, "[N]");
+  }
+};
+
+struct Scenario {
+  std::vector<Push> pushes;
+  template <class V>
+  void visit(V& v) {
+    v.list("pushes", pushes);
+  }
+};
+
+TEST(Config, ListsOfStructsLoadAndSaveWithIndexedKeys) {
+  Scenario s;
+  lola::config::load_node(
+      lola::config::parse_yaml("pushes:\n  - {start_s: 1.5, force: [0, 80, 0]}\n  - start_s: 3\n",
+                               "s.yaml"),
+      "s.yaml", s);
+  ASSERT_EQ(s.pushes.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.pushes[0].start_s, 1.5);
+  EXPECT_DOUBLE_EQ(s.pushes[0].force[1], 80.0);
+  EXPECT_DOUBLE_EQ(s.pushes[1].start_s, 3.0);
+  Scenario back;
+  lola::config::load_node(lola::config::parse_yaml(lola::config::to_yaml(s), "s.yaml"), "s.yaml",
+                          back);
+  ASSERT_EQ(back.pushes.size(), 2u);
+  EXPECT_EQ(back.pushes[0].force, s.pushes[0].force);
+  try {
+    lola::config::load_node(
+        lola::config::parse_yaml("pushes:\n  - start_s: 1\n  - {start_s: 2, forse: [1]}\n",
+                                 "s.yaml"),
+        "s.yaml", s);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "s.yaml:3: pushes[1].forse: unknown key");
+  }
+  EXPECT_THROW(
+      lola::config::load_node(lola::config::parse_yaml("pushes: 3\n", "s.yaml"), "s.yaml", s),
+      ConfigError);
+}
+
 struct NeedsName {
   std::string name;
   template <class V>

@@ -91,6 +91,24 @@ class Reader {
     nested.finish();
   }
 
+  /// A list of config structs under `key` (a YAML sequence of mappings); replaces the default.
+  template <class S>
+  void list(const char* key, std::vector<S>& items, const char* doc = "") {
+    (void)doc;
+    const YAML::Node child = lookup(key);
+    if (!child) return;
+    if (!child.IsSequence()) fail(line_of(child), key, "expected a list");
+    std::vector<S> parsed;
+    for (std::size_t i = 0; i < child.size(); ++i) {
+      Reader nested(child[i], file_, join(key) + "[" + std::to_string(i) + "]");
+      S item;
+      item.visit(nested);
+      nested.finish();
+      parsed.push_back(std::move(item));
+    }
+    items = std::move(parsed);
+  }
+
   /// Throws for the first key of this mapping no field asked for (a typo would otherwise
   /// silently keep a default).
   void finish() const;
@@ -181,6 +199,17 @@ class Writer {
   void choice(const char* key, const std::string& value, std::initializer_list<const char*>,
               const char* doc = "") {
     field(key, value, doc);
+  }
+  template <class S>
+  void list(const char* key, std::vector<S>& items, const char* doc = "") {
+    if (doc && *doc) out_ << YAML::Comment(doc);
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (S& item : items) {
+      out_ << YAML::BeginMap;
+      item.visit(*this);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
   }
   template <class S>
   void section(const char* key, S& sub, const char* doc = "") {
