@@ -22,6 +22,7 @@ if importlib.util.find_spec("yaml") is None:
 import demo  # noqa: E402
 import graph  # noqa: E402
 import runs  # noqa: E402
+import scenario  # noqa: E402
 import supervisor  # noqa: E402
 
 
@@ -41,16 +42,29 @@ def cmd_demo(args):
 
 def cmd_up(args):
     loaded = graph.load(_graph_path(args.graph), dict(args.var))
-    domain = args.domain
-    if domain is None and os.environ.get("LOLA_DOMAIN"):
-        try:
-            domain = _domain_id(os.environ["LOLA_DOMAIN"], "LOLA_DOMAIN")
-        except argparse.ArgumentTypeError as error:
-            raise runs.RunError(str(error)) from None
     outcome, _ = supervisor.run_graph(loaded, root=ROOT, bin_dir=bin_dir(),
-                                      runs_dir=runs_dir(args), domain=domain,
+                                      runs_dir=runs_dir(args), domain=_requested_domain(args),
                                       run_id=args.run_id)
     return outcome.exit_code
+
+
+def cmd_run(args):
+    try:
+        return scenario.run(args, root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
+                            domain=_requested_domain(args))
+    except (FileNotFoundError, ValueError, OSError) as error:
+        print(f"compose: {error}", file=sys.stderr)
+        return 1
+
+
+def _requested_domain(args):
+    """--domain, else $LOLA_DOMAIN, else None (the run gets a free one)."""
+    if args.domain is not None or not os.environ.get("LOLA_DOMAIN"):
+        return args.domain
+    try:
+        return _domain_id(os.environ["LOLA_DOMAIN"], "LOLA_DOMAIN")
+    except argparse.ArgumentTypeError as error:
+        raise runs.RunError(str(error)) from None
 
 
 def cmd_down(args):
@@ -234,6 +248,21 @@ def build_parser():
     up.add_argument("--run-id", metavar="ID",
                     help="name of the run directory (default: time, graph name, random)")
 
+    run_verb = verbs.add_parser(
+        "run", help="play a scenario on the simulation graph (lockstep) and measure it")
+    run_verb.add_argument("--scenario", required=True, metavar="FILE",
+                          help="scenario file, or the name of one in config/scenarios")
+    run_verb.add_argument("--out", metavar="DIR",
+                          help="where metrics.json, log.csv, the plot go (default: runs/scenario-...)")
+    run_verb.add_argument("--realtime", action="store_true",
+                          help="pace at 1 kHz of wall time instead of lockstep")
+    run_verb.add_argument("--set", type=_key_value, action="append", default=[],
+                          metavar="KEY.PATH=VALUE", help="override a scenario key (repeatable)")
+    run_verb.add_argument("--domain", type=_domain_id, metavar="N",
+                          help="DDS domain id (default: $LOLA_DOMAIN, else a free one)")
+    run_verb.add_argument("--runs-dir", metavar="DIR",
+                          help="where to create the run directory (default: runs/)")
+
     verbs.add_parser("down", parents=[run_options], help="stop a running graph")
     verbs.add_parser("ps", parents=[run_options], help="show the components of a run")
     logs = verbs.add_parser("logs", parents=[run_options], help="print a component's log")
@@ -250,7 +279,7 @@ def build_parser():
     return parser
 
 
-VERBS = {"demo": cmd_demo, "up": cmd_up, "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
+VERBS = {"demo": cmd_demo, "up": cmd_up, "run": cmd_run, "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
          "kill": cmd_kill, "restart": cmd_restart}
 
 

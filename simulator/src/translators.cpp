@@ -24,7 +24,11 @@ void to_message(const SensorReadings& r, int64_t stamp_ns, uint32_t status,
   copy(r.joint_position, m.joint_position());
   copy(r.joint_velocity, m.joint_velocity());
   copy(r.joint_torque, m.joint_torque());
-  m.joint_status().fill(0);
+  for (std::size_t j = 0; j < m.joint_status().size(); ++j)
+    m.joint_status()[j] =
+        (static_cast<Eigen::Index>(j) < r.joint_at_limit.size() && r.joint_at_limit[j])
+            ? lola_msgs::msg::DeviceState_Constants::STATUS_LIMIT
+            : lola_msgs::msg::DeviceState_Constants::STATUS_OK;
   m.imu_orientation() = {r.imu_orientation.w(), r.imu_orientation.x(), r.imu_orientation.y(),
                          r.imu_orientation.z()};
   copy3(r.imu_angular_velocity, m.imu_angular_velocity());

@@ -32,6 +32,7 @@ CommandGate::CommandGate(const model::Model& model, const CommandGateConfig& con
     velocity_limit_[j] = model.joints()[j].limits.velocity;
   last_.position = Eigen::VectorXd::Zero(n);
   last_.velocity = Eigen::VectorXd::Zero(n);
+  idle_position_ = Eigen::VectorXd::Zero(0);
 }
 
 device::CommandCheck CommandGate::accept(const device::JointSetpoints& in, uint64_t now,
@@ -63,12 +64,19 @@ device::CommandCheck CommandGate::accept(const device::JointSetpoints& in, uint6
 }
 
 bool CommandGate::on_device_tick(uint64_t state_tick, device::JointSetpoints& out) {
-  if (mode_ == GateMode::kIdle) return false;  // no controller yet: the device holds its posture
-  if (last_.tick > state_tick) return false;   // the command for state_tick + 1 is already there
-  const uint64_t silent = state_tick + 1 - last_.tick;
-  ++misses_;
   out.tick = state_tick + 1;
   out.state_tick = state_tick;
+  if (mode_ == GateMode::kIdle) {
+    // No controller yet: answer every tick with a hold of the current posture, so that the
+    // device's watchdog is armed and a lockstep device advances.
+    out.mode = static_cast<uint8_t>(device::DriveCommandMode::kHold);
+    out.position = idle_position_;
+    out.velocity.setZero();
+    return true;
+  }
+  if (last_.tick > state_tick) return false;  // the command for state_tick + 1 is already there
+  const uint64_t silent = state_tick + 1 - last_.tick;
+  ++misses_;
   out.velocity = last_.velocity;
   if (silent <= static_cast<uint64_t>(config_.extrapolate_ticks)) {
     mode_ = GateMode::kExtrapolating;

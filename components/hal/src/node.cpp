@@ -164,8 +164,9 @@ class HalNode {
     to_message(sample_, sensors_msg_);
     sensors_out_.publish(sensors_msg_);
     ctx_.health().set_tick(sample_.tick);
+    if (!gate_.has_idle_position()) gate_.set_idle_position(sample_.joint_position);
     if (gate_.on_device_tick(sample_.tick, outgoing_)) {
-      controller_misses_.fetch_add(1, std::memory_order_relaxed);
+      if (gate_.mode() != GateMode::kIdle) controller_misses_.fetch_add(1, std::memory_order_relaxed);
       commands_synthesized_.fetch_add(1, std::memory_order_relaxed);
       forward();
     }
@@ -200,9 +201,7 @@ class HalNode {
     const int64_t now = bus::monotonic_ns();
     const double since_sample_s = static_cast<double>(now - last_sample_ns_) * 1e-9;
     if (have_sample_ && since_sample_s > config_.device_stale_s) {
-      char reason[96];
-      snprintf(reason, sizeof reason, "no fresh device/state for %.0f ms", since_sample_s * 1e3);
-      ctx_.health().set_state(bus::HealthState::kStale, reason);
+      ctx_.health().set_state(bus::HealthState::kStale, "no fresh device/state: nothing forwarded");
     } else if (gate_.mode() == GateMode::kDamping) {
       ctx_.health().set_state(bus::HealthState::kDamp, "no control/joint_command: device damping");
     } else if (gate_.mode() == GateMode::kHolding) {
@@ -213,7 +212,9 @@ class HalNode {
     } else if (now - last_problem_ns_ < 1000000000LL) {
       ctx_.health().set_state(bus::HealthState::kDegraded, last_problem_.data());
     } else if (have_sample_) {
-      ctx_.health().set_state(bus::HealthState::kOk, gate_mode_name(gate_.mode()));
+      ctx_.health().set_state(bus::HealthState::kOk, gate_.mode() == GateMode::kIdle
+                                                         ? "no controller yet: holding the posture"
+                                                         : "");
     }
   }
 

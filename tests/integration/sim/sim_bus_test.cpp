@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "lola/bus/endpoints.hpp"
@@ -76,8 +77,9 @@ struct BusClient {
     if (joint >= 0) c.position()[joint] += offset;
     return c;
   }
-  /// The newest Health of lola_sim seen so far, after waiting up to `timeout` for one.
+  /// The next Health report of lola_sim (waits up to `timeout` for one).
   lola_msgs::msg::Health sim_health(std::chrono::milliseconds timeout) {
+    last_health = lola_msgs::msg::Health{};
     const auto deadline = Clock::now() + timeout;
     while (Clock::now() < deadline) {
       health.wait(50ms);
@@ -199,8 +201,12 @@ TEST(SimBus, BadCommandsAreRejectedCountedAndNeverReachTheJoints) {
         << "a rejected command moved the joint";
   }
   ASSERT_GT(sent_bad, 100);
+  // Health reports at 10 Hz: let the last counts arrive. The realtime reader keeps only the
+  // newest command, so two commands in one tick count once: most, not all, are counted.
+  std::this_thread::sleep_for(300ms);
+  bus.health.take_each([](const lola_msgs::msg::Health&) {});  // reports from before
   const auto h = bus.sim_health(2s);
-  EXPECT_GE(BusClient::counter(h, "commands_rejected"), sent_bad * 9 / 10);
+  EXPECT_GE(BusClient::counter(h, "commands_rejected"), sent_bad * 3 / 4);
   EXPECT_GT(BusClient::counter(h, "commands_accepted"), 0);
   // The simulation kept running.
   State later{};

@@ -181,9 +181,16 @@ class CommandGateTest : public ::testing::Test {
   lola::device::JointSetpoints cmd_, out_;
 };
 
-TEST_F(CommandGateTest, IdleUntilTheFirstCommand) {
-  EXPECT_FALSE(gate_.on_device_tick(100, out_));
+TEST_F(CommandGateTest, HoldsThePostureItFoundUntilTheFirstCommand) {
+  Eigen::VectorXd found = robot().description.nominal_posture();
+  found[2] += 0.01;
+  gate_.set_idle_position(found);
+  ASSERT_TRUE(gate_.on_device_tick(100, out_));
   EXPECT_EQ(gate_.mode(), GateMode::kIdle);
+  EXPECT_EQ(out_.tick, 101u);
+  EXPECT_EQ(out_.mode, static_cast<uint8_t>(lola::device::DriveCommandMode::kHold));
+  EXPECT_EQ(out_.position, found);
+  EXPECT_EQ(gate_.misses(), 0u);
 }
 
 TEST_F(CommandGateTest, ForwardsGoodCommandsAndRejectsJumps) {

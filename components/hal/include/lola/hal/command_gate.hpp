@@ -5,8 +5,9 @@
 // point (a jump no drive could follow is a fault upstream, not a command). A rejected
 // command is never forwarded.
 //
-// The controller watchdog runs at each device tick: once the controller has sent a first
-// command, a tick without one is a miss; for up to `extrapolate_ticks` misses the gate
+// The controller watchdog runs at each device tick. Before the controller's first command the
+// gate answers each tick with a hold of the posture it found (so a lockstep device advances
+// and the device's own watchdog is armed). After it, a tick without a command is a miss; for up to `extrapolate_ticks` misses the gate
 // forwards the last command extrapolated with its velocity (a late controller rides through),
 // then MODE_HOLD, then after `damp_after_s` MODE_DAMP (DESIGN.md section 8).
 // No DDS, no allocation per command.
@@ -52,13 +53,19 @@ class CommandGate {
                               device::JointSetpoints& out);
 
   /// At a new device sample of tick `state_tick`: if the controller missed the command for
-  /// it, fills `out` with the gate's own command for state_tick + 1 and returns true.
+  /// it (or there is no controller yet), fills `out` with the gate's own command for
+  /// state_tick + 1 and returns true. `measured` is the sample's joint position (held while
+  /// idle).
   bool on_device_tick(uint64_t state_tick, device::JointSetpoints& out);
+  /// The posture held while no controller has commanded yet (the device's measured one at
+  /// the first sample; set by the node).
+  void set_idle_position(const Eigen::VectorXd& q) { idle_position_ = q; }
 
   GateMode mode() const { return mode_; }
   uint64_t misses() const { return misses_; }
   /// Forget the controller (e.g. the device restarted): idle until a new first command.
-  void reset() { mode_ = GateMode::kIdle; }
+  void reset() { mode_ = GateMode::kIdle; idle_position_.resize(0); }
+  bool has_idle_position() const { return idle_position_.size() > 0; }
 
  private:
   device::CommandChecker checker_;
@@ -67,6 +74,7 @@ class CommandGate {
   uint64_t damp_ticks_;
   Eigen::VectorXd velocity_limit_;
   device::JointSetpoints last_;  // last forwarded controller command
+  Eigen::VectorXd idle_position_;
   GateMode mode_ = GateMode::kIdle;
   uint64_t misses_ = 0;
 };

@@ -1,0 +1,33 @@
+# The simulation graph that `deploy/compose run --scenario F` plays a scenario on:
+# simulator -> hal -> (controllers) -> hal -> simulator, and lola_scenario, which publishes
+# the scenario's commands and pushes, measures it and ends the graph. The walking
+# controllers (planner, local_stabilizer_ik, observer, mpc_stabilizer) join it as they land.
+name: sim
+description: "simulator, hal and the scenario player"
+vars:                                    # paths relative to the repository root (the components' cwd)
+  mode: --lockstep                       # or --realtime
+  sim_config: config/lola_sim.yaml
+  scenario: config/scenarios/stand.yaml
+  out: runs/sim-graph                    # compose run puts its own output directory here
+components:
+  sim:
+    executable: lola_sim
+    args: [--config, "${sim_config}", "${mode}"]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: never}
+    required: true
+  hal:
+    executable: lola_hal
+    args: [--config, "${root}/config/hal.yaml"]
+    depends_on: [sim]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  scenario:
+    executable: lola_scenario
+    args: [--scenario, "${scenario}", --out, "${out}"]
+    depends_on: [hal]
+    ready: {line: READY, timeout_s: 60}
+    restart: {policy: never}
+    required: true
+    exits_graph: true

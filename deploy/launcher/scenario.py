@@ -1,0 +1,98 @@
+"""The `run` verb: plays a scenario file (config/scenarios/) on the simulation graph.
+
+  1. `--set key.path=value` overrides are applied to a copy of the scenario in the output
+     directory; lola_scenario --check validates it (errors name file, line and key) and writes
+     the run's simulator config (config/lola_sim.yaml with the scenario's seed and terrain).
+  2. deploy/graphs/sim.yaml runs with that config, in lockstep unless --realtime; its
+     `scenario` component (lola_scenario) plays and measures it and ends the graph.
+  3. tools/plot_scenario.py plots the per-tick log; the exit code is 0 iff the scenario's
+     success criteria hold.
+"""
+
+import os
+import subprocess
+import time
+
+import yaml
+
+import graph
+import supervisor
+
+
+def run(args, *, root, bin_dir, runs_dir, domain):
+    scenario_path = _scenario_path(root, args.scenario)
+    name = os.path.splitext(os.path.basename(scenario_path))[0]
+    out = os.path.abspath(args.out or os.path.join(runs_dir, f"scenario-{name}-{time.strftime('%Y%m%d-%H%M%S')}"))
+    os.makedirs(out, exist_ok=True)
+    played = os.path.join(out, "scenario.yaml")
+    _write_with_overrides(scenario_path, args.set, played)
+    sim_config = os.path.join(out, "sim_config.yaml")
+    check = subprocess.run([os.path.join(bin_dir, "lola_scenario"), "--scenario", played, "--check",
+                            "--sim-config", os.path.join(root, "config", "lola_sim.yaml"),
+                            "--sim-config-out", sim_config], capture_output=True, text=True)
+    if check.returncode != 0:
+        print((check.stderr or check.stdout).strip())
+        print(f"compose: the scenario {scenario_path} is not valid; nothing was started")
+        return 1
+    mode = "--realtime" if args.realtime else "--lockstep"
+    loaded = graph.load(os.path.join(root, "deploy", "graphs", "sim.yaml"),
+                        {"scenario": played, "out": out, "sim_config": sim_config, "mode": mode})
+    print(f"[run] scenario {name} ({'realtime' if args.realtime else 'lockstep'}), results in {_display(out)}",
+          flush=True)
+    outcome, run_dir = supervisor.run_graph(loaded, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
+    plot = _plot(root, out)
+    print()
+    print(f"[run] metrics: {_display(os.path.join(out, 'metrics.json'))}")
+    if plot:
+        print(f"[run] plot:    {_display(plot)}")
+    print(f"[run] logs:    {_display(run_dir)}")
+    if outcome.exit_code != 0:
+        print(f"[run] FAILED: {outcome.reason}")
+        return 1
+    return 0
+
+
+def _scenario_path(root, name):
+    if os.path.exists(name):
+        return os.path.abspath(name)
+    candidate = os.path.join(root, "config", "scenarios", name if name.endswith(".yaml") else name + ".yaml")
+    if os.path.exists(candidate):
+        return candidate
+    raise FileNotFoundError(f"no scenario '{name}' (a path, or a name in config/scenarios/)")
+
+
+def _write_with_overrides(source, overrides, target):
+    with open(source, encoding="utf-8") as stream:
+        text = stream.read()
+    if overrides:
+        document = yaml.safe_load(text) or {}
+        for key, value in overrides:
+            node = document
+            parts = key.split(".")
+            for part in parts[:-1]:
+                node = node.setdefault(part, {})
+                if not isinstance(node, dict):
+                    raise ValueError(f"--set {key}: '{part}' is not a mapping in {source}")
+            node[parts[-1]] = yaml.safe_load(value)
+        text = f"# {source} with --set {', '.join(k + '=' + v for k, v in overrides)}\n" + yaml.safe_dump(
+            document, sort_keys=False)
+    with open(target, "w", encoding="utf-8") as stream:
+        stream.write(text)
+
+
+def _plot(root, out):
+    log = os.path.join(out, "log.csv")
+    if not os.path.exists(log):
+        return None
+    png = os.path.join(out, "scenario.png")
+    done = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "plot_scenario.py"), log, png],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        print(f"[run] no plot: {(done.stderr or done.stdout).strip()}")
+        return None
+    return png
+
+
+def _display(path):
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative

@@ -1,0 +1,118 @@
+// RobotSimulation::step() allocates nothing. This executable replaces malloc, calloc, realloc
+// and the aligned allocators (forwarding to glibc's) and counts the calls made while ticks
+// run: operator new alone would miss Eigen and Bullet, whose heap memory comes from malloc.
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <string>
+
+#include "lola/model/robot_description.hpp"
+#include "lola/sim/robot_simulation.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void note_allocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+
+/// Counts the heap allocations made during its lifetime.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~AllocationCounter() { g_counting = false; }
+  long count() const { return g_allocations.load(); }
+};
+
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  note_allocation();
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) {
+  note_allocation();
+  *pointer = __libc_memalign(alignment, size);
+  return *pointer ? 0 : ENOMEM;
+}
+}
+
+namespace lola::sim {
+namespace {
+
+model::Robot lola_robot() {
+  return model::load_robot(std::string(LOLA_ROBOT_DIR) + "/lola.urdf",
+                           std::string(LOLA_ROBOT_DIR) + "/lola.yaml");
+}
+
+TEST(SimNoAllocation, TheCounterSeesMallocAndOperatorNew) {
+  long count = 0;
+  {
+    AllocationCounter counter;
+    std::string* text = new std::string(100, 'x');
+    delete text;
+    count = counter.count();
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(SimNoAllocation, StepsWithPushesModeChangesAndAFallAllocateNothing) {
+  const model::Robot robot = lola_robot();
+  SimulationConfig config;  // noise on: the generator is exercised too
+  RobotSimulation sim(robot, config);
+  Push push;
+  push.link = "torso";
+  push.force = Eigen::Vector3d(200.0, 0.0, 0.0);
+  push.start_tick = 50;
+  push.duration_ticks = 100;
+  sim.add_push(push);  // queued before counting: add_push may allocate, step() may not
+  const Eigen::VectorXd q = robot.description.nominal_posture();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
+  long count = 0;
+  {
+    AllocationCounter counter;
+    for (int k = 0; k < 1500; ++k) {
+      if (k == 400) sim.set_targets(DriveMode::kHold, q, zero);
+      if (k == 600) sim.set_targets(DriveMode::kOff, q, zero);  // it falls: ground contacts
+      sim.step();
+    }
+    count = counter.count();
+  }
+  EXPECT_EQ(count, 0);
+  EXPECT_TRUE(sim.truth().fallen);
+}
+
+}  // namespace
+}  // namespace lola::sim

@@ -1,0 +1,307 @@
+// lola_scenario: plays a scenario file on the bus and measures it.
+//
+//   lola_scenario --scenario F --check [--sim-config BASE --sim-config-out OUT]
+//       validates F (errors name file, line, key); writes the simulator config of the run:
+//       BASE (config/lola_sim.yaml) with the scenario's seed and terrain.
+//   lola_scenario --scenario F --out DIR
+//       publishes the gait as a user/command and the pushes on sim/push, follows sim/truth
+//       until duration_s of sim time, writes DIR/metrics.json and DIR/log.csv (one row per
+//       tick), prints a summary. Exit 0 iff the scenario's success criteria hold, 4 if not.
+//
+// Ports: out rt/lola/user/command, rt/lola/sim/push; in rt/lola/sim/truth, and
+// rt/lola/device/state + rt/lola/device/command (only to time the control loop).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <vector>
+
+#include "lola/bus/endpoints.hpp"
+#include "lola/bus/node.hpp"
+#include "lola/bus/periodic.hpp"
+#include "lola_msgs/msg/DeviceStatePubSubTypes.h"
+#include "lola_msgs/msg/GroundTruthPubSubTypes.h"
+#include "lola_msgs/msg/JointCommandPubSubTypes.h"
+#include "lola_msgs/msg/PushCommandPubSubTypes.h"
+#include "lola_msgs/msg/UserCommandPubSubTypes.h"
+#include "scenario_config.hpp"
+#include "scenario_metrics.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using lola::scenario::ScenarioConfig;
+constexpr double kTickS = 0.001;
+constexpr int kExitCriteriaFailed = 4;
+
+/// device/state tick k -> device/command tick k+1, timed at this process (the loop latency
+/// as a consumer of both topics sees it).
+class LoopLatency {
+ public:
+  void state(uint64_t tick) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    arrivals_[tick % arrivals_.size()] = {tick, lola::bus::monotonic_ns()};
+  }
+  void command(uint64_t tick) {
+    const int64_t now = lola::bus::monotonic_ns();
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto& a = arrivals_[(tick - 1) % arrivals_.size()];
+    if (tick > 0 && a.first == tick - 1 && samples_.size() < samples_.capacity()) samples_.push_back(now - a.second);
+  }
+  lola::scenario::TimingMetrics summary() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    lola::scenario::TimingMetrics t;
+    if (samples_.empty()) return t;
+    std::sort(samples_.begin(), samples_.end());
+    auto at = [&](double p) { return samples_[std::min(samples_.size() - 1, static_cast<std::size_t>(p * samples_.size()))] / 1e3; };
+    t.loop_latency_p50_us = at(0.5);
+    t.loop_latency_p99_us = at(0.99);
+    t.loop_latency_max_us = samples_.back() / 1e3;
+    t.loop_latency_samples = samples_.size();
+    return t;
+  }
+  LoopLatency() { samples_.reserve(1 << 22); }
+
+ private:
+  std::mutex mutex_;
+  std::array<std::pair<uint64_t, int64_t>, 4096> arrivals_{};
+  std::vector<int64_t> samples_;
+};
+
+uint8_t gait_mode(const std::string& mode) {
+  namespace c = lola_msgs::msg::UserCommand_Constants;
+  if (mode == "step_in_place") return c::STEP_IN_PLACE;
+  if (mode == "walk") return c::WALK;
+  if (mode == "footsteps") return c::FOOTSTEPS;
+  return c::STAND;
+}
+
+/// BASE with the scenario's seed and terrain: the simulator config of this run.
+int write_sim_config(const ScenarioConfig& s, const std::string& base, const std::string& out) {
+  YAML::Node root;
+  try {
+    root = lola::config::read_yaml_file(base);
+  } catch (const lola::config::ConfigError& e) {
+    lola::log::error(e.what());
+    return 1;
+  }
+  YAML::Node physics = root["physics"];
+  physics["seed"] = s.seed;
+  YAML::Node terrain = physics["terrain"];
+  terrain["type"] = s.terrain.kind;
+  terrain["step_distance"] = s.terrain.step_distance_m;
+  terrain["step_height"] = s.terrain.step_height_m;
+  terrain["soft_begin"] = s.terrain.soft_begin_m;
+  terrain["soft_end"] = s.terrain.soft_end_m;
+  terrain["soft_stiffness_scale"] = s.terrain.soft_stiffness_scale;
+  std::ofstream file(out);
+  file << "# " << base << " with the seed and terrain of the scenario (written by lola_scenario)\n"
+       << YAML::Dump(root) << "\n";
+  if (!file) {
+    lola::log::error(out, ": cannot write the simulator config");
+    return 1;
+  }
+  return 0;
+}
+
+class ScenarioPlayer {
+ public:
+  ScenarioPlayer(lola::bus::NodeContext& ctx, const ScenarioConfig& s, const std::string& out_dir)
+      : ctx_(ctx),
+        s_(s),
+        out_dir_(out_dir),
+        metrics_(s, kTickS),
+        user_(ctx.participant(), lola::bus::topics::kUserCommand),
+        push_(ctx.participant(), lola::bus::topics::kPush),
+        truth_(ctx.participant(), lola::bus::topics::kTruth, ctx.shutdown()),
+        state_(ctx.participant(), lola::bus::topics::kDeviceState,
+               [this](const lola_msgs::msg::DeviceState& m) {
+                 latency_.state(m.tick());
+                 commands_missed_.store(m.commands_missed());
+               }),
+        command_(ctx.participant(), lola::bus::topics::kDeviceCommand,
+                 [this](const lola_msgs::msg::JointCommand& m) { latency_.command(m.tick()); }) {
+    ctx.health().watch("truth", truth_.counters());
+  }
+
+  int run() {
+    // The simulator's first truth sample anchors the scenario's time.
+    lola_msgs::msg::GroundTruth t{};
+    if (truth_.wait_for_tick(0, 60s, t) != lola::bus::WaitResult::kSample) {
+      lola::log::error("no sim/truth within 60 s: is the simulator running on domain ", ctx_.participant().domain_id(), "?");
+      return 1;
+    }
+    const uint64_t t0 = t.tick();
+    if (!s_.pushes.empty() && !lola::bus::wait_until([&] { return push_.matched() > 0; }, 10s, ctx_.shutdown())) {
+      lola::log::error("the simulator does not read sim/push");
+      return 1;
+    }
+    publish_gait(t0);
+    publish_pushes(t0);
+    ctx_.announce_ready();
+    std::ofstream log(out_dir_ + "/log.csv");
+    log << "t_s,incl_x,incl_y,incl_rate_x,incl_rate_y,com_x,com_y,com_z,base_z,left_x,left_y,left_z,right_x,right_y,"
+           "right_z,left_fz,right_fz,push_fx,push_fy,push_fz,fallen\n";
+    const uint64_t end = t0 + static_cast<uint64_t>(std::llround(s_.duration_s / kTickS));
+    const int64_t wall_start = lola::bus::monotonic_ns();
+    uint64_t stop_after_fall = UINT64_MAX;
+    uint64_t next_progress = t0;
+    uint64_t tick = t0;
+    while (tick < end && tick < stop_after_fall) {
+      const auto r = truth_.wait_for_tick(tick + 1, 30s, t);
+      if (r == lola::bus::WaitResult::kShutdown) {
+        lola::log::error("interrupted at t = ", static_cast<double>(tick - t0) * kTickS, " s: no metrics");
+        return 1;
+      }
+      if (r == lola::bus::WaitResult::kTimeout) {
+        lola::log::error("sim/truth stopped at tick ", tick);
+        break;
+      }
+      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) { consume(m, t0, log, tick); });
+      consume(t, t0, log, tick);
+      if (metrics_.fell() && stop_after_fall == UINT64_MAX) stop_after_fall = tick + 500;  // 0.5 s more, then stop
+      if (tick >= next_progress) {
+        const double sim_s = static_cast<double>(tick - t0) * kTickS;
+        const double wall_s = static_cast<double>(lola::bus::monotonic_ns() - wall_start) * 1e-9;
+        std::printf("t %6.2f s  rtf %5.2f  inclination x %6.2f y %6.2f deg%s\n", sim_s, wall_s > 0 ? sim_s / wall_s : 0.0,
+                    t.inclination()[0] * 180 / M_PI, t.inclination()[1] * 180 / M_PI, t.fallen() ? "  FALLEN" : "");
+        std::fflush(stdout);
+        next_progress += 1000;
+      }
+    }
+    const double wall_s = static_cast<double>(lola::bus::monotonic_ns() - wall_start) * 1e-9;
+    lola::scenario::TimingMetrics timing = latency_.summary();
+    timing.real_time_factor = wall_s > 0 ? metrics_.elapsed_s() / wall_s : 0.0;
+    std::ofstream(out_dir_ + "/metrics.json") << metrics_.to_json(timing, commands_missed_.load());
+    const std::string why = metrics_.failure();
+    std::printf("scenario %s: %s (fell: %s, distance %.3f m, %llu ticks) -> %s/metrics.json\n",
+                why.empty() ? "PASSED" : "FAILED", why.empty() ? "success criteria hold" : why.c_str(),
+                metrics_.fell() ? "yes" : "no", metrics_.distance_m(), static_cast<unsigned long long>(metrics_.ticks()),
+                out_dir_.c_str());
+    std::fflush(stdout);
+    return why.empty() ? 0 : kExitCriteriaFailed;
+  }
+
+ private:
+  void consume(const lola_msgs::msg::GroundTruth& m, uint64_t t0, std::ofstream& log, uint64_t& tick) {
+    if (m.tick() <= tick && tick != t0) return;  // already seen
+    if (m.tick() < t0) return;
+    tick = m.tick();
+    lola::scenario::TruthSample s;
+    s.tick = m.tick();
+    s.inclination = {m.inclination()[0], m.inclination()[1]};
+    s.com = {m.com_position()[0], m.com_position()[1], m.com_position()[2]};
+    const auto& q = m.base_orientation();  // w x y z
+    s.base_yaw = std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+    s.fallen = m.fallen();
+    metrics_.add(s);
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "%.3f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.2f,%.2f,%.2f,%d\n",
+                  static_cast<double>(m.tick() - t0) * kTickS, m.inclination()[0], m.inclination()[1],
+                  m.inclination_rate()[0], m.inclination_rate()[1], m.com_position()[0], m.com_position()[1],
+                  m.com_position()[2], m.base_position()[2], m.foot_position()[0], m.foot_position()[1],
+                  m.foot_position()[2], m.foot_position()[3], m.foot_position()[4], m.foot_position()[5],
+                  m.contact_force()[2], m.contact_force()[5], m.push_force()[0], m.push_force()[1], m.push_force()[2],
+                  m.fallen() ? 1 : 0);
+    log << row;
+  }
+
+  void publish_gait(uint64_t t0) {
+    lola_msgs::msg::UserCommand c{};
+    c.tick(t0);
+    c.sequence_number(1);
+    c.mode(gait_mode(s_.gait.mode));
+    for (int i = 0; i < 3 && i < static_cast<int>(s_.gait.velocity.size()); ++i) c.velocity()[i] = s_.gait.velocity[i];
+    for (std::size_t i = 0; i < s_.gait.footsteps.size(); ++i) {
+      const auto& f = s_.gait.footsteps[i];
+      lola_msgs::msg::Footstep step;
+      step.index(static_cast<uint32_t>(i));
+      step.side(f.side == "left" ? lola_msgs::msg::Footstep_Constants::LEFT : lola_msgs::msg::Footstep_Constants::RIGHT);
+      for (int k = 0; k < 3; ++k) step.position()[k] = f.position[k];
+      step.yaw(f.yaw);
+      c.footsteps().push_back(step);
+    }
+    user_.publish(c);
+    lola::log::info("user/command: ", s_.gait.mode, " at tick ", t0);
+  }
+
+  void publish_pushes(uint64_t t0) {
+    for (std::size_t i = 0; i < s_.pushes.size(); ++i) {
+      const auto& p = s_.pushes[i];
+      lola_msgs::msg::PushCommand m{};
+      m.tick(t0);
+      m.id(static_cast<uint32_t>(i + 1));
+      m.link(p.link);
+      for (int k = 0; k < 3; ++k) {
+        m.point()[k] = p.offset_m[k];
+        m.force()[k] = p.force_N[k];
+      }
+      m.start_tick(t0 + static_cast<uint64_t>(std::llround(p.start_s / kTickS)));
+      m.duration_s(p.duration_s);
+      push_.publish(m);
+    }
+  }
+
+  lola::bus::NodeContext& ctx_;
+  const ScenarioConfig& s_;
+  std::string out_dir_;
+  lola::scenario::ScenarioMetrics metrics_;
+  LoopLatency latency_;
+  std::atomic<uint32_t> commands_missed_{0};
+  lola::bus::Writer<lola_msgs::msg::UserCommandPubSubType> user_;
+  lola::bus::Writer<lola_msgs::msg::PushCommandPubSubType> push_;
+  lola::bus::Reader<lola_msgs::msg::GroundTruthPubSubType> truth_;
+  lola::bus::CallbackReader<lola_msgs::msg::DeviceStatePubSubType> state_;
+  lola::bus::CallbackReader<lola_msgs::msg::JointCommandPubSubType> command_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  lola::bus::NodeMain node("lola_scenario", "Plays a scenario file on the bus and measures it (see the file header).");
+  std::string scenario_file, out_dir, sim_config, sim_config_out;
+  bool check = false;
+  node.cli().add("--scenario", "FILE", "scenario YAML (config/scenarios/)", &scenario_file);
+  node.cli().add("--out", "DIR", "where metrics.json and log.csv go", &out_dir);
+  node.cli().add_switch("--check", "only validate the scenario (and write --sim-config-out)", &check);
+  node.cli().add("--sim-config", "FILE", "--check: the simulator config to start from", &sim_config);
+  node.cli().add("--sim-config-out", "FILE", "--check: write the run's simulator config here", &sim_config_out);
+  if (const int rc = node.parse(argc, argv); rc >= 0) return rc;
+  if (scenario_file.empty()) {
+    std::fprintf(stderr, "lola_scenario: --scenario FILE is required\n%s", node.cli().usage().c_str());
+    return 2;
+  }
+  ScenarioConfig scenario;
+  try {
+    lola::config::load_file(scenario_file, scenario);
+  } catch (const lola::config::ConfigError& e) {
+    lola::log::error(e.what());
+    return 1;
+  }
+  for (std::size_t i = 0; i < scenario.pushes.size(); ++i) {
+    const auto& p = scenario.pushes[i];
+    if (p.force_N.size() != 3 || p.offset_m.size() != 3) {
+      lola::log::error(scenario_file, ": pushes[", i, "]: force_N and offset_m need 3 values");
+      return 1;
+    }
+  }
+  if (scenario.gait.velocity.size() != 3) {
+    lola::log::error(scenario_file, ": gait.velocity needs 3 values [vx, vy, yaw_rate]");
+    return 1;
+  }
+  if (check) {
+    if (!sim_config_out.empty()) {
+      if (sim_config.empty()) sim_config = LOLA_SOURCE_DIR "/config/lola_sim.yaml";
+      return write_sim_config(scenario, sim_config, sim_config_out);
+    }
+    return 0;
+  }
+  if (out_dir.empty()) {
+    std::fprintf(stderr, "lola_scenario: --out DIR is required to run\n%s", node.cli().usage().c_str());
+    return 2;
+  }
+  return node.run([&](lola::bus::NodeContext& ctx) { return ScenarioPlayer(ctx, scenario, out_dir).run(); });
+}

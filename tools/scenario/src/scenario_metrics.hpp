@@ -1,0 +1,132 @@
+// What a scenario run measured, from the simulator's truth (no DDS; unit-tested).
+// Everything here is a function of the scenario and the seed (lockstep runs compare equal);
+// wall-clock figures are kept apart in TimingMetrics.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenario_config.hpp"
+
+namespace lola::scenario {
+
+/// The truth of one tick, as the metrics need it.
+struct TruthSample {
+  uint64_t tick = 0;
+  Eigen::Vector2d inclination = Eigen::Vector2d::Zero();  // [about x, about y] [rad]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();          // world [m]
+  double base_yaw = 0.0;                                  // [rad]
+  bool fallen = false;
+};
+
+struct TimingMetrics {
+  double loop_latency_p50_us = 0, loop_latency_p99_us = 0, loop_latency_max_us = 0;
+  std::size_t loop_latency_samples = 0;
+  double real_time_factor = 0;  // sim time / wall time
+};
+
+class ScenarioMetrics {
+ public:
+  ScenarioMetrics(const ScenarioConfig& scenario, double tick_s) : scenario_(scenario), tick_s_(tick_s) {}
+
+  /// One tick of truth; ticks must increase (a gap is counted as missed samples).
+  void add(const TruthSample& s) {
+    if (!first_) {
+      first_ = s;
+    } else if (s.tick > last_.tick + 1) {
+      samples_missed_ += s.tick - last_.tick - 1;
+    }
+    last_ = s;
+    ++ticks_;
+    for (int a = 0; a < 2; ++a) {
+      const double deg = std::abs(s.inclination[a]) * 180.0 / M_PI;
+      max_inclination_deg_[a] = std::max(max_inclination_deg_[a], deg);
+      sum_sq_inclination_deg_[a] += deg * deg;
+    }
+    if (s.fallen && !fall_tick_) fall_tick_ = s.tick;
+  }
+
+  bool fell() const { return fall_tick_.has_value(); }
+  double elapsed_s() const { return first_ ? static_cast<double>(last_.tick - first_->tick) * tick_s_ : 0.0; }
+  double distance_m() const { return first_ ? (last_.com - first_->com).head<2>().norm() : 0.0; }
+  uint64_t ticks() const { return ticks_; }
+
+  /// Empty if the success criteria hold, else the first failed one, in words.
+  std::string failure() const {
+    const SuccessConfig& c = scenario_.success;
+    if (ticks_ == 0) return "no truth sample received";
+    if (c.no_fall && fell()) return "the robot fell at t = " + number(fall_time_s()) + " s";
+    for (int a = 0; a < 2; ++a)
+      if (max_inclination_deg_[a] > c.max_inclination_deg)
+        return std::string("max |inclination| about ") + (a == 0 ? "x" : "y") + " " + number(max_inclination_deg_[a]) +
+               " deg > " + number(c.max_inclination_deg) + " deg";
+    if (distance_m() < c.min_distance_m)
+      return "travelled " + number(distance_m()) + " m < " + number(c.min_distance_m) + " m";
+    return "";
+  }
+
+  double fall_time_s() const {
+    return fall_tick_ && first_ ? static_cast<double>(*fall_tick_ - first_->tick) * tick_s_ : 0.0;
+  }
+
+  /// metrics.json (keys of the issue "Walking in closed loop"), `timing` apart.
+  std::string to_json(const TimingMetrics& timing, uint64_t missed_ticks) const {
+    std::string j = "{\n";
+    j += "  \"fell\": " + std::string(fell() ? "true" : "false") + ",\n";
+    j += "  \"fall_time_s\": " + (fell() ? number(fall_time_s()) : std::string("null")) + ",\n";
+    j += "  \"max_abs_inclination_deg\": {\"x\": " + number(max_inclination_deg_[0]) +
+         ", \"y\": " + number(max_inclination_deg_[1]) + "},\n";
+    j += "  \"rms_inclination_deg\": {\"x\": " + number(rms(0)) + ", \"y\": " + number(rms(1)) + "},\n";
+    j += "  \"distance_m\": " + number(distance_m()) + ",\n";
+    j += "  \"final_yaw_deg\": " + number(last_.base_yaw * 180.0 / M_PI) + ",\n";
+    j += "  \"duration_s\": " + number(elapsed_s()) + ",\n";
+    j += "  \"ticks\": " + std::to_string(ticks_) + ",\n";
+    j += "  \"samples_missed\": " + std::to_string(samples_missed_) + ",\n";
+    j += "  \"missed_ticks\": " + std::to_string(missed_ticks) + ",\n";
+    j += "  \"pushes\": [";
+    for (std::size_t i = 0; i < scenario_.pushes.size(); ++i) {
+      const PushConfig& p = scenario_.pushes[i];
+      const Eigen::Vector3d f(p.force_N[0], p.force_N[1], p.force_N[2]);
+      j += std::string(i ? ", " : "") + "{\"start_s\": " + number(p.start_s) + ", \"duration_s\": " +
+           number(p.duration_s) + ", \"force_N\": [" + number(f.x()) + ", " + number(f.y()) + ", " + number(f.z()) +
+           "], \"link\": \"" + p.link + "\", \"impulse_Ns\": " + number(f.norm() * p.duration_s) + "}";
+    }
+    j += "],\n";
+    const std::string why = failure();
+    j += "  \"success\": " + std::string(why.empty() ? "true" : "false") + ",\n";
+    j += "  \"failure\": " + (why.empty() ? std::string("null") : "\"" + why + "\"") + ",\n";
+    j += "  \"timing\": {\"loop_latency_us\": {\"p50\": " + number(timing.loop_latency_p50_us) +
+         ", \"p99\": " + number(timing.loop_latency_p99_us) + ", \"max\": " + number(timing.loop_latency_max_us) +
+         ", \"samples\": " + std::to_string(timing.loop_latency_samples) +
+         "}, \"real_time_factor\": " + number(timing.real_time_factor) + "}\n";
+    j += "}\n";
+    return j;
+  }
+
+ private:
+  double rms(int a) const { return ticks_ ? std::sqrt(sum_sq_inclination_deg_[a] / static_cast<double>(ticks_)) : 0.0; }
+  static std::string number(double x) {
+    if (!std::isfinite(x)) return "null";
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", x);
+    return buffer;
+  }
+
+  const ScenarioConfig& scenario_;
+  double tick_s_;
+  std::optional<TruthSample> first_;
+  TruthSample last_;
+  uint64_t ticks_ = 0;
+  uint64_t samples_missed_ = 0;
+  std::optional<uint64_t> fall_tick_;
+  double max_inclination_deg_[2] = {0, 0};
+  double sum_sq_inclination_deg_[2] = {0, 0};
+};
+
+}  // namespace lola::scenario
