@@ -44,6 +44,7 @@ device:
   time_mode: realtime     # realtime (1 kHz wall clock) | lockstep (deterministic)
   lockstep_timeout_s: 0.5 # lockstep: advance after this long without a command [s]
   publish_truth: true     # sim/truth for tests and metrics
+  start_paused: false     # hold tick 0 until a sim/control RUN (compose run sets it)
   max_push_force: 5000    # larger pushes are rejected [N]
   max_push_duration_s: 10 # longer pushes are rejected [s]
   commands:               # device/command checks (components/device)

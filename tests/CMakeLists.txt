@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Test domain ids (each ctest test runs in its own process, in parallel with others):
 #   101-119 tests/unit/bus, 120-129 tests/integration/bus, 130-139 tests/integration/sim, 140-149 tests/integration/hal,
-#   150-199 tests/integration/compose; compose allocates 10-99 for runs without --domain.
+#   150-199 tests/integration/compose, 200-209 tests/integration/planner; compose allocates
+#   10-99 for runs without --domain.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/support/CMakeLists.txt)
   add_subdirectory(support)
 endif()

@@ -126,6 +126,31 @@
       </qos>
     </data_reader>
 
+    <!-- sim/truth (and recorders): RELIABLE with a deep history, so that a recorder that
+         stalls for up to 2 s (a loaded machine) loses no tick: a lockstep run's log and
+         metrics must be complete to compare equal. Memory: 2000 samples preallocated. -->
+    <data_writer profile_name="lola.record">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="lola.record">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
     <!-- State that a restarted consumer needs at once (plan, control/modification,
          sim/control): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1. -->
     <data_writer profile_name="lola.latched">

@@ -6,7 +6,7 @@ name: sim
 description: "simulator, hal and the scenario player"
 vars:                                    # paths relative to the repository root (the components' cwd)
   mode: --lockstep                       # or --realtime
-  sim_config: config/lola_sim.yaml
+  sim_config: config/lola_sim.yaml     # compose run: the scenario's (seed, terrain, start_paused)
   scenario: config/scenarios/stand.yaml
   out: runs/sim-graph                    # compose run puts its own output directory here
 components:
@@ -25,7 +25,7 @@ components:
     required: true
   scenario:
     executable: lola_scenario
-    args: [--scenario, "${scenario}", --out, "${out}"]
+    args: [--scenario, "${scenario}", --out, "${out}", --sim-paused]
     depends_on: [hal]
     ready: {line: READY, timeout_s: 60}
     restart: {policy: never}

@@ -32,6 +32,7 @@ class SimulatorNode {
       : ctx_(ctx),
         config_(config),
         lockstep_(config.device.time_mode == "lockstep"),
+        paused_(config.device.start_paused),
         sim_(robot, config.physics),
         checker_(robot.model, config.device.commands),
         watchdog_(config.device.watchdog, config.physics.tick_s),
@@ -278,6 +279,7 @@ class SimulatorNode {
   bus::NodeContext& ctx_;
   const SimNodeConfig& config_;
   const bool lockstep_;
+  bool paused_;  // before the first RUN when device.start_paused, or after a PAUSE
   RobotSimulation sim_;
   device::CommandChecker checker_;
   device::DeviceWatchdog watchdog_;
@@ -304,7 +306,6 @@ class SimulatorNode {
   uint64_t last_reject_tick_ = 0;
   uint32_t last_control_sequence_ = 0;
   bool have_control_ = false;
-  bool paused_ = false;
   bool shutdown_requested_ = false;
 };
 

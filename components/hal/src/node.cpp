@@ -96,6 +96,7 @@ class HalNode {
         command_out_(ctx.participant(), bus::topics::kDeviceCommand),
         samples_accepted_(ctx.health().counter("samples_accepted")),
         samples_rejected_(ctx.health().counter("samples_rejected")),
+        samples_duplicate_(ctx.health().counter("samples_duplicate")),
         commands_forwarded_(ctx.health().counter("commands_forwarded")),
         commands_rejected_(ctx.health().counter("commands_rejected")),
         commands_synthesized_(ctx.health().counter("commands_synthesized")),
@@ -123,8 +124,9 @@ class HalNode {
   }
 
   int run() {
-    // READY once the device is heard: the consumers of `sensors` can start.
-    while (!have_sample()) {
+    // READY once the device is matched: the consumers of `sensors` can start (a paused
+    // device may send its first sample only later).
+    while (device_in_->matched() == 0) {
       if (ctx_.shutdown().wait_for(5ms)) return 0;
     }
     ctx_.announce_ready();
@@ -134,11 +136,6 @@ class HalNode {
   }
 
  private:
-  bool have_sample() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return have_sample_;
-  }
-
   void on_device_state(const lola_msgs::msg::DeviceState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     from_message(m, raw_);
@@ -148,6 +145,10 @@ class HalNode {
                 ": device restarted, resynchronizing");
       converter_.reset();
       gate_.reset();
+    }
+    if (have_sample_ && raw_.tick == sample_.tick) {  // a re-delivery (e.g. a device's resend)
+      samples_duplicate_.fetch_add(1, std::memory_order_relaxed);
+      return;
     }
     if (!converter_.convert(raw_, sample_)) {
       const int64_t n = samples_rejected_.fetch_add(1) + 1;
@@ -227,6 +228,7 @@ class HalNode {
   bus::Writer<lola_msgs::msg::JointCommandPubSubType> command_out_;
   std::atomic<int64_t>& samples_accepted_;
   std::atomic<int64_t>& samples_rejected_;
+  std::atomic<int64_t>& samples_duplicate_;
   std::atomic<int64_t>& commands_forwarded_;
   std::atomic<int64_t>& commands_rejected_;
   std::atomic<int64_t>& commands_synthesized_;

@@ -2,9 +2,10 @@
 //
 //   lola_scenario --scenario F --check [--sim-config BASE --sim-config-out OUT]
 //       validates F (errors name file, line, key); writes the simulator config of the run:
-//       BASE (config/lola_sim.yaml) with the scenario's seed and terrain.
-//   lola_scenario --scenario F --out DIR
-//       publishes the gait as a user/command and the pushes on sim/push, follows sim/truth
+//       BASE (config/lola_sim.yaml) with the scenario's seed and terrain, starting paused.
+//   lola_scenario --scenario F --out DIR [--sim-paused]
+//       (--sim-paused: the simulator waits at tick 0; the scenario starts it once it is set up,
+//       so that every run starts from the same tick) publishes the gait as a user/command and the pushes on sim/push, follows sim/truth
 //       until duration_s of sim time, writes DIR/metrics.json and DIR/log.csv (one row per
 //       tick), prints a summary. Exit 0 iff the scenario's success criteria hold, 4 if not.
 //
@@ -25,6 +26,7 @@
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
 #include "lola_msgs/msg/PushCommandPubSubTypes.h"
+#include "lola_msgs/msg/SimControlPubSubTypes.h"
 #include "lola_msgs/msg/UserCommandPubSubTypes.h"
 #include "scenario_config.hpp"
 #include "scenario_metrics.hpp"
@@ -89,6 +91,7 @@ int write_sim_config(const ScenarioConfig& s, const std::string& base, const std
   }
   YAML::Node physics = root["physics"];
   physics["seed"] = s.seed;
+  root["device"]["start_paused"] = true;  // lola_scenario starts the clock: runs start identically
   YAML::Node terrain = physics["terrain"];
   terrain["type"] = s.terrain.kind;
   terrain["step_distance"] = s.terrain.step_distance_m;
@@ -108,12 +111,15 @@ int write_sim_config(const ScenarioConfig& s, const std::string& base, const std
 
 class ScenarioPlayer {
  public:
-  ScenarioPlayer(lola::bus::NodeContext& ctx, const ScenarioConfig& s, const std::string& out_dir)
+  ScenarioPlayer(lola::bus::NodeContext& ctx, const ScenarioConfig& s, const std::string& out_dir,
+                 bool sim_paused)
       : ctx_(ctx),
         s_(s),
         out_dir_(out_dir),
+        sim_paused_(sim_paused),
         metrics_(s, kTickS),
         user_(ctx.participant(), lola::bus::topics::kUserCommand),
+        control_(ctx.participant(), lola::bus::topics::kSimControl),
         push_(ctx.participant(), lola::bus::topics::kPush),
         truth_(ctx.participant(), lola::bus::topics::kTruth, ctx.shutdown()),
         state_(ctx.participant(), lola::bus::topics::kDeviceState,
@@ -127,19 +133,36 @@ class ScenarioPlayer {
   }
 
   int run() {
-    // The simulator's first truth sample anchors the scenario's time.
     lola_msgs::msg::GroundTruth t{};
-    if (truth_.wait_for_tick(0, 60s, t) != lola::bus::WaitResult::kSample) {
-      lola::log::error("no sim/truth within 60 s: is the simulator running on domain ", ctx_.participant().domain_id(), "?");
-      return 1;
+    uint64_t t0 = 0;
+    if (sim_paused_) {
+      // The simulator waits at tick 0: set everything up, then start its clock.
+      if (!lola::bus::wait_until([&] { return control_.matched() > 0 && truth_.matched() > 0; }, 60s,
+                                 ctx_.shutdown())) {
+        lola::log::error("no simulator on domain ", ctx_.participant().domain_id(), " within 60 s");
+        return 1;
+      }
+    } else {
+      // A running simulator: its next truth sample anchors the scenario's time.
+      if (truth_.wait_for_tick(0, 60s, t) != lola::bus::WaitResult::kSample) {
+        lola::log::error("no sim/truth within 60 s: is the simulator running on domain ",
+                         ctx_.participant().domain_id(), "?");
+        return 1;
+      }
+      t0 = t.tick();
     }
-    const uint64_t t0 = t.tick();
     if (!s_.pushes.empty() && !lola::bus::wait_until([&] { return push_.matched() > 0; }, 10s, ctx_.shutdown())) {
       lola::log::error("the simulator does not read sim/push");
       return 1;
     }
     publish_gait(t0);
     publish_pushes(t0);
+    if (sim_paused_) {
+      lola_msgs::msg::SimControl run{};
+      run.sequence_number(1);
+      run.command(lola_msgs::msg::SimControl_Constants::RUN);
+      control_.publish(run);
+    }
     ctx_.announce_ready();
     std::ofstream log(out_dir_ + "/log.csv");
     log << "t_s,incl_x,incl_y,incl_rate_x,incl_rate_y,com_x,com_y,com_z,base_z,left_x,left_y,left_z,right_x,right_y,"
@@ -159,8 +182,8 @@ class ScenarioPlayer {
         lola::log::error("sim/truth stopped at tick ", tick);
         break;
       }
-      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) { consume(m, t0, log, tick); });
       consume(t, t0, log, tick);
+      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) { consume(m, t0, log, tick); });
       if (metrics_.fell() && stop_after_fall == UINT64_MAX) stop_after_fall = tick + 500;  // 0.5 s more, then stop
       if (tick >= next_progress) {
         const double sim_s = static_cast<double>(tick - t0) * kTickS;
@@ -248,10 +271,12 @@ class ScenarioPlayer {
   lola::bus::NodeContext& ctx_;
   const ScenarioConfig& s_;
   std::string out_dir_;
+  const bool sim_paused_;
   lola::scenario::ScenarioMetrics metrics_;
   LoopLatency latency_;
   std::atomic<uint32_t> commands_missed_{0};
   lola::bus::Writer<lola_msgs::msg::UserCommandPubSubType> user_;
+  lola::bus::Writer<lola_msgs::msg::SimControlPubSubType> control_;
   lola::bus::Writer<lola_msgs::msg::PushCommandPubSubType> push_;
   lola::bus::Reader<lola_msgs::msg::GroundTruthPubSubType> truth_;
   lola::bus::CallbackReader<lola_msgs::msg::DeviceStatePubSubType> state_;
@@ -264,11 +289,13 @@ int main(int argc, char** argv) {
   lola::bus::NodeMain node("lola_scenario", "Plays a scenario file on the bus and measures it (see the file header).");
   std::string scenario_file, out_dir, sim_config, sim_config_out;
   bool check = false;
+  bool sim_paused = false;
   node.cli().add("--scenario", "FILE", "scenario YAML (config/scenarios/)", &scenario_file);
   node.cli().add("--out", "DIR", "where metrics.json and log.csv go", &out_dir);
   node.cli().add_switch("--check", "only validate the scenario (and write --sim-config-out)", &check);
   node.cli().add("--sim-config", "FILE", "--check: the simulator config to start from", &sim_config);
   node.cli().add("--sim-config-out", "FILE", "--check: write the run's simulator config here", &sim_config_out);
+  node.cli().add_switch("--sim-paused", "the simulator waits at tick 0 (device.start_paused): start it", &sim_paused);
   if (const int rc = node.parse(argc, argv); rc >= 0) return rc;
   if (scenario_file.empty()) {
     std::fprintf(stderr, "lola_scenario: --scenario FILE is required\n%s", node.cli().usage().c_str());
@@ -303,5 +330,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "lola_scenario: --out DIR is required to run\n%s", node.cli().usage().c_str());
     return 2;
   }
-  return node.run([&](lola::bus::NodeContext& ctx) { return ScenarioPlayer(ctx, scenario, out_dir).run(); });
+  return node.run([&](lola::bus::NodeContext& ctx) { return ScenarioPlayer(ctx, scenario, out_dir, sim_paused).run(); });
 }

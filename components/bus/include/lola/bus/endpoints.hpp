@@ -121,18 +121,27 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Takes every waiting sample, calling f(const Message&) for each in arrival order.
-  template <class F>
-  std::size_t take_each(F&& f) {
-    std::size_t taken = 0;
+  /// Takes the oldest waiting sample into `out`; false if none is waiting.
+  bool take_one(Message& out) {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&scratch_, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // a dispose/unregister notification, no data
-      ++taken;
       newest_ = scratch_;
       have_newest_ = true;
-      f(static_cast<const Message&>(scratch_));
+      out = scratch_;
+      return true;
+    }
+    return false;
+  }
+
+  /// Takes every waiting sample, calling f(const Message&) for each in arrival order.
+  template <class F>
+  std::size_t take_each(F&& f) {
+    std::size_t taken = 0;
+    while (take_one(sample_)) {
+      ++taken;
+      f(static_cast<const Message&>(sample_));
     }
     return taken;
   }
@@ -145,7 +154,8 @@ class Reader {
   }
 
   /// Waits until a sample with tick >= `tick` arrives (or already has), copying the first
-  /// such sample into `out`. Older samples taken meanwhile are dropped.
+  /// such sample into `out`. Older samples taken meanwhile are dropped; later ones stay
+  /// waiting for the next call.
   WaitResult wait_for_tick(uint64_t tick, std::chrono::nanoseconds timeout, Message& out) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     if (have_newest_ && newest_.tick() >= tick) {
@@ -153,14 +163,9 @@ class Reader {
       return WaitResult::kSample;
     }
     for (;;) {
-      bool found = false;
-      take_each([&](const Message& m) {
-        if (!found && m.tick() >= tick) {
-          out = m;
-          found = true;
-        }
-      });
-      if (found) return WaitResult::kSample;
+      while (take_one(out)) {
+        if (out.tick() >= tick) return WaitResult::kSample;
+      }
       const WaitResult r = wait(deadline - std::chrono::steady_clock::now());
       if (r != WaitResult::kSample) return r;
     }
@@ -192,7 +197,8 @@ class Reader {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   eprosima::fastdds::dds::WaitSet waitset_;
   eprosima::fastdds::dds::GuardCondition shutdown_guard_;
-  Message scratch_{};
+  Message scratch_{};  // take_next_sample() writes here
+  Message sample_{};   // what take_each() hands out
   Message newest_{};
   bool have_newest_ = false;
 };

@@ -18,6 +18,7 @@ inline constexpr const char* kParticipantUdp = "lola.participant.udp";  // UDPv4
 inline constexpr const char* kStream = "lola.stream";               // 1 kHz, RELIABLE, KEEP_LAST 8
 inline constexpr const char* kStreamLatest = "lola.stream.latest";  // reader: newest only
 inline constexpr const char* kBestEffort = "lola.best_effort";
+inline constexpr const char* kRecord = "lola.record";    // RELIABLE, KEEP_LAST 2000: no tick lost
 inline constexpr const char* kLatched = "lola.latched";  // RELIABLE, TRANSIENT_LOCAL, last 1
 inline constexpr const char* kCommand = "lola.command";  // RELIABLE, TRANSIENT_LOCAL, KEEP_ALL
 inline constexpr const char* kEvent = "lola.event";      // RELIABLE, VOLATILE, last 16
@@ -49,7 +50,7 @@ inline constexpr TopicSpec kPush{"rt/lola/sim/push", kEvent, kEvent};
 // type SimControl; scenario -> simulator
 inline constexpr TopicSpec kSimControl{"rt/lola/sim/control", kLatched, kLatched};
 // type GroundTruth; simulator -> tests and metrics only
-inline constexpr TopicSpec kTruth{"rt/lola/sim/truth", kStream, kStream};
+inline constexpr TopicSpec kTruth{"rt/lola/sim/truth", kRecord, kRecord};
 // type Health, keyed by component_name; every process -> monitors
 inline constexpr TopicSpec kHealth{"rt/lola/health", profiles::kHealth, profiles::kHealth};
 // type DeviceState; the bus probe's ping and echo
