@@ -11,6 +11,9 @@
     (infinite) writer deadline.
   - liveliness AUTOMATIC with a 1 s lease on the streams, so a SIGKILLed writer is noticed
     by its readers within ~1 s (the participant lease removes it after 2 s anyway).
+  - heartbeat period 20 ms on every reliable writer (default 3 s): a sample the transport
+    dropped (a full shared-memory port on a loaded machine) is repaired within ~20 ms, not 3 s
+    (by when a KEEP_LAST history has dropped it: a lost tick, a stalled lockstep loop).
   Profile names are referenced from components/bus/include/lola/bus/topics.hpp.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -68,6 +71,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <!-- Lockstep / recording reader of a stream: every sample, none lost. -->
     <data_reader profile_name="lola.stream">
@@ -139,6 +145,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="lola.record">
       <topic>
@@ -163,6 +172,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="lola.latched">
       <topic>
@@ -192,6 +204,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="lola.command">
       <topic>
@@ -221,6 +236,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="lola.event">
       <topic>
@@ -245,6 +263,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="lola.health">
       <topic>

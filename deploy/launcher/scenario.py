@@ -10,6 +10,7 @@
 """
 
 import os
+import re
 import subprocess
 import time
 
@@ -61,11 +62,24 @@ def _scenario_path(root, name):
     raise FileNotFoundError(f"no scenario '{name}' (a path, or a name in config/scenarios/)")
 
 
+class _Yaml12Loader(yaml.SafeLoader):
+    """YAML 1.2 booleans: only true/false (PyYAML's 1.1 reads `off`, `no`, `on` as booleans,
+    and `mode: off` must stay the string lola_scenario expects)."""
+
+
+_Yaml12Loader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Yaml12Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+    list("tTfF"))
+
+
 def _write_with_overrides(source, overrides, target):
     with open(source, encoding="utf-8") as stream:
         text = stream.read()
     if overrides:
-        document = yaml.safe_load(text) or {}
+        document = yaml.load(text, Loader=_Yaml12Loader) or {}
         for key, value in overrides:
             node = document
             parts = key.split(".")
@@ -73,7 +87,7 @@ def _write_with_overrides(source, overrides, target):
                 node = node.setdefault(part, {})
                 if not isinstance(node, dict):
                     raise ValueError(f"--set {key}: '{part}' is not a mapping in {source}")
-            node[parts[-1]] = yaml.safe_load(value)
+            node[parts[-1]] = yaml.load(value, Loader=_Yaml12Loader)
         text = f"# {source} with --set {', '.join(k + '=' + v for k, v in overrides)}\n" + yaml.safe_dump(
             document, sort_keys=False)
     with open(target, "w", encoding="utf-8") as stream:

@@ -1,0 +1,13 @@
+# lola_wbik: the algorithms of the local_stabilizer_ik process, without DDS: whole-body
+# inverse kinematics (damped least squares, Liegeois null-space redundancy resolution,
+# hard joint limits) and local stabilization (hybrid force/position control). The node
+# (src/node.cpp, src/main.cpp) puts them on the bus.
+add_library(lola_wbik
+  src/damped_least_squares.cpp
+  src/local_stabilizer.cpp
+  src/local_stabilizer_ik.cpp
+  src/task_kinematics.cpp
+  src/whole_body_ik.cpp)
+target_include_directories(lola_wbik PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lola_wbik PUBLIC lola_model lola_config)
+lola_target_warnings(lola_wbik)

@@ -1,0 +1,41 @@
+# Parameters of the local_stabilizer_ik algorithms (lola_wbik, components/local_stabilizer_ik):
+# LocalStabilizerIkConfig. Loaded with lola_config: an unknown key, a wrong type or a value out
+# of range is refused with file, line and key. SI units; README.md beside the component has
+# the equations these parameters enter.
+
+tick_s: 0.001               # control period = device tick [s]
+resync_blend_time: 1.0      # after a (re)start: measured posture -> targets, quintic [s]
+local_stabilization: true   # hybrid force/position control on at start (fades in)
+
+# Whole-body inverse kinematics (WholeBodyIkConfig).
+ik:
+  task_feedback_gain: 200.0             # K: tracking error decays by (1 - K tick) per tick [1/s]; K tick <= 1
+  max_feedback_linear_velocity: 0.1     # cap of |K e| per position task (CoM, soles) [m/s]
+  max_feedback_angular_velocity: 0.5    # cap of |K e| per orientation task and toe [rad/s]
+  joint_limit_margin: 0.02              # set points stay this far inside each joint range [rad]
+  velocity_limit_scale: 0.9             # set-point speeds up to this x the URDF speed limit [-]
+  damping:                              # damped least squares near singularities
+    singular_value_threshold: 0.02      # epsilon: damping below this singular value of J [-]
+    max_damping: 0.02                   # lambda_max: damping at a zero singular value [-]
+  null_space:                           # redundancy (waist, arms, head): Liegeois' gradient projection
+    comfort_posture: nominal            # q_comfort: a posture of config/robot/lola.yaml
+    posture_gain: 2.0                   # k_posture: pull towards q_comfort [1/s]
+    limit_avoidance_gain: 10.0          # k_limit: push off a limit within the zone [1/s]
+    limit_avoidance_zone: 0.1           # d0: the repulsion acts within this of a limit [rad]
+    max_rate: 0.5                       # cap of each redundant joint's null-space rate [rad/s]
+
+# Local stabilization, hybrid force/position control (LocalStabilizerConfig).
+stabilizer:
+  inclination_stiffness: {x: 300.0, y: 300.0}    # K_p, inclination error -> restoring torque [N m/rad]
+  inclination_damping: {x: 30.0, y: 30.0}        # K_d, inclination rate error -> torque [N m s/rad]
+  max_torque_modification: {x: 25.0, y: 50.0}    # T_max, |restoring torque| [N m]
+  cop_margin: 0.01                               # desired CoPs this far inside the sole edges [m]
+  foot_torque_damping: {x: 10.0, y: 50.0}        # D, foot torque admittance: rate = torque error / D [N m s/rad]
+  foot_rotation_time_constant: 0.5               # T_rot, leak of the foot rotation [s]
+  max_foot_rotation: {x: 0.1, y: 0.1}            # |foot rotation| about the sole's x, y [rad]
+  max_foot_rotation_rate: {x: 0.5, y: 0.5}       # its rate [rad/s]
+  force_difference_damping: 1.2e4                # D_z, height admittance: rate = force difference error / D_z [N s/m]
+  height_time_constant: 0.5                      # T_z, leak of the height difference [s]
+  max_height_difference: 0.03                    # |left - right sole height modification| [m]
+  max_height_rate: 0.1                           # its rate [m/s]
+  fade_time: 0.1                                 # switching the stabilization on or off [s]

@@ -1,0 +1,141 @@
+// The per-tick calls of lola_wbik allocate nothing: the chained local stabilizer and IK
+// (with clamped joints, damping and the resync blend), the resynchronization and the
+// position-level solve. This executable replaces malloc, calloc, realloc and the aligned
+// allocators (forwarding to glibc's) and counts the calls made while they run: operator new
+// alone would miss Eigen, whose heap memory comes from std::malloc.
+#include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "ik_test_support.hpp"
+#include "lola/local_stabilizer_ik/local_stabilizer_ik.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void note_allocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+
+/// Keeps the compiler from eliding an allocation whose memory is otherwise unused.
+void escape(const void* pointer) {
+  asm volatile("" : : "g"(pointer) : "memory");
+}
+
+/// Counts the heap allocations made during its lifetime.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~AllocationCounter() { g_counting = false; }
+  long count() const { return g_allocations.load(); }
+};
+
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  note_allocation();
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  note_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) {
+  note_allocation();
+  *pointer = __libc_memalign(alignment, size);
+  return *pointer ? 0 : ENOMEM;
+}
+}
+
+namespace lola::local_stabilizer_ik {
+namespace {
+
+TEST(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
+  long count = 0;
+  {
+    AllocationCounter counter;
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(100);
+    escape(v.data());
+    auto* p = new int(3);
+    escape(p);
+    delete p;
+    count = counter.count();
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(NoAllocation, ResynchronizeStepAndSolve) {
+  const model::Robot& robot = testing::lola_robot();
+  // Everything the node holds, allocated before its loop starts.
+  LocalStabilizerIk controller(robot, LocalStabilizerIkConfig{});
+  WholeBodyIk ik(robot, WholeBodyIkConfig{}, 0.001);
+  const Eigen::VectorXd nominal = robot.description.nominal_posture();
+  const TaskTargets standing = testing::targets_of(robot, testing::nominal_stance(robot), nominal);
+  TaskTargets targets = standing;
+  SensorInput sensors;
+  sensors.joint_position = nominal;
+  sensors.joint_position[robot.model.joint_index("l_elbow")] -= 0.1;  // something to blend
+  sensors.inclination_valid = true;
+  for (model::Side side : model::kSides) {
+    sensors.contact[side] = true;
+    sensors.sole_wrench_valid[side] = true;
+    sensors.sole_wrench[side].force.z() = 294.0;
+  }
+  double sink = 0.0;
+
+  AllocationCounter counter;
+  controller.resynchronize(sensors, targets);
+  for (int k = 0; k < 3000; ++k) {
+    const double t = 0.001 * k;
+    targets = standing;
+    targets.com_position.y() = 0.04 * std::sin(2.0 * t);  // swaying
+    targets.com_velocity.y() = 0.08 * std::cos(2.0 * t);
+    targets.contact[model::kRight] = k < 1500;  // then single support on the left
+    if (k >= 2000) targets.feet[model::kRight].position.z() -= 0.3;  // beyond reach: clamping
+    sensors.inclination = Eigen::Vector2d(0.01 * std::sin(3.0 * t), 0.02 * std::cos(3.0 * t));
+    sensors.contact[model::kRight] = k < 1500;
+    sink += controller.step(targets, sensors).position.sum();
+  }
+  TaskTargets shifted = standing;
+  shifted.com_position.y() += 0.03;
+  const IkSolveReport report = ik.solve(shifted, 10, 1e-9);
+  const long allocations = counter.count();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(controller.ik().tick_report().solver.held_columns, 0);  // the clamping path ran
+  EXPECT_TRUE(report.converged);
+  EXPECT_GT(report.iterations, 1);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace lola::local_stabilizer_ik
