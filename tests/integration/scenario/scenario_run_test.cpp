@@ -50,6 +50,30 @@ TEST(ScenarioRun, FailedCriteriaGiveANonZeroExitAndTheReason) {
   EXPECT_NE(r.out.find("travelled"), std::string::npos) << r.out;
 }
 
+/// metrics.json without its wall-clock `timing` block.
+std::string without_timing(const std::string& metrics) {
+  const auto at = metrics.find("\"timing\"");
+  return at == std::string::npos ? metrics : metrics.substr(0, at);
+}
+
+TEST(ScenarioRun, TheSameScenarioTwiceGivesIdenticalMetricsAndLogs) {
+  lola::test::TempDir out("scenario_run");
+  std::string metrics[2], log[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string dir = out.path() + "/run" + std::to_string(i);
+    // A push inside the run, so the compared runs are not two idle ones.
+    const auto r = compose_run({"--scenario", "push_standing", "--set", "duration_s=2.0", "--out",
+                                dir, "--runs-dir", out.path()},
+                               139);
+    ASSERT_TRUE(r.status && r.status->success()) << r.out << r.err;
+    metrics[i] = without_timing(lola::test::read_file(dir + "/metrics.json").value_or("missing"));
+    log[i] = lola::test::read_file(dir + "/log.csv").value_or("missing");
+  }
+  EXPECT_EQ(metrics[0], metrics[1]);
+  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ";
+  EXPECT_NE(metrics[0].find("\"ticks\": 2000"), std::string::npos) << metrics[0];
+}
+
 TEST(ScenarioRun, BadScenarioIsRefusedWithFileLineAndKey) {
   lola::test::TempDir dir("scenario_run");
   const std::string path = dir.path() + "/bad.yaml";

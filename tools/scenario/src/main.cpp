@@ -182,8 +182,8 @@ class ScenarioPlayer {
         lola::log::error("sim/truth stopped at tick ", tick);
         break;
       }
-      consume(t, t0, log, tick);
-      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) { consume(m, t0, log, tick); });
+      consume(t, t0, end, log, tick);
+      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) { consume(m, t0, end, log, tick); });
       if (metrics_.fell() && stop_after_fall == UINT64_MAX) stop_after_fall = tick + 500;  // 0.5 s more, then stop
       if (tick >= next_progress) {
         const double sim_s = static_cast<double>(tick - t0) * kTickS;
@@ -208,9 +208,11 @@ class ScenarioPlayer {
   }
 
  private:
-  void consume(const lola_msgs::msg::GroundTruth& m, uint64_t t0, std::ofstream& log, uint64_t& tick) {
-    if (m.tick() <= tick && tick != t0) return;  // already seen
-    if (m.tick() < t0) return;
+  /// One truth sample of the scenario's window (t0, end]; `tick` is the newest consumed.
+  void consume(const lola_msgs::msg::GroundTruth& m, uint64_t t0, uint64_t end, std::ofstream& log,
+               uint64_t& tick) {
+    // Already seen (tick starts at t0), or after the end (a burst taken at once).
+    if (m.tick() <= tick || m.tick() > end) return;
     tick = m.tick();
     lola::scenario::TruthSample s;
     s.tick = m.tick();
