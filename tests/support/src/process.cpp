@@ -34,9 +34,23 @@ ExitStatus decode(int raw) {
   return status;
 }
 
+// The content of a /proc file; what could be read if the process vanishes meanwhile (an
+// ifstream throws from underflow() on that ESRCH).
 std::string read_whole(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+  std::string content;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return content;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n > 0) {
+      content.append(buffer, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  ::close(fd);
+  return content;
 }
 
 // The environment of the child: the test's, with `overrides` set.
