@@ -70,15 +70,17 @@ struct Rig {
       c.position()[j] = q[j];
     return c;
   }
+  /// The hal up, and its first sensors sample (of device tick 1) published.
   bool start() {
-    if (!lola::bus::wait_until([&] { return device_state.matched() > 0; }, 20s, shutdown))
+    if (!hal.wait_for_line(
+            lola::test::Stream::out, [](const std::string& l) { return l == "READY"; }, 20s))
       return false;
-    device_state.publish(good_state(1));  // the hal is READY once it hears the device
-    return hal.wait_for_line(
-                  lola::test::Stream::out, [](const std::string& l) { return l == "READY"; }, 20s)
-               .has_value() &&
-           lola::bus::wait_until(
-               [&] { return joint_command.matched() > 0 && sensors.matched() > 0; }, 20s, shutdown);
+    if (!lola::bus::wait_until([&] { return joint_command.matched() > 0 && sensors.matched() > 0; },
+                               20s, shutdown))
+      return false;
+    device_state.publish(good_state(1));
+    lola_msgs::msg::SensorState first{};
+    return sensors.wait_for_tick(1, 10s, first) == WaitResult::kSample;
   }
   /// The reasons of the hal's health reports seen within `duration`, while the device keeps
   /// publishing good samples from tick `next_tick` at about 1 kHz (a silent device would
