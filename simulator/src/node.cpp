@@ -250,8 +250,11 @@ class SimulatorNode {
       last_control_sequence_ = m.sequence_number();
       switch (m.command()) {
         case control::RUN:
-          paused_ = false;
-          log::info("sim/control: run");
+          if (paused_) {
+            paused_ = false;
+            log::info("sim/control: run from tick ", sim_.tick());
+            publish();  // again: a reader matched after the first one still gets this tick
+          }
           break;
         case control::PAUSE:
           paused_ = true;
