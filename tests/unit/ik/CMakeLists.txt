@@ -17,7 +17,7 @@ gtest_discover_tests(ik_test TEST_PREFIX "ik." PROPERTIES LABELS unit TIMEOUT 12
 
 # Own executable: it replaces malloc & co. to count every heap allocation (Eigen's included).
 add_executable(ik_no_allocation_test no_allocation_test.cpp)
-target_link_libraries(ik_no_allocation_test PRIVATE lola_wbik GTest::gtest GTest::gtest_main)
+target_link_libraries(ik_no_allocation_test PRIVATE lola_wbik lola_test_allocation_counter GTest::gtest GTest::gtest_main)
 target_compile_definitions(ik_no_allocation_test PRIVATE
                            LOLA_ROBOT_DIR="${LOLA_IK_TEST_ROBOT_DIR}")
 lola_target_warnings(ik_no_allocation_test)

@@ -11,7 +11,7 @@ gtest_discover_tests(model_test TEST_PREFIX "model." PROPERTIES LABELS unit TIME
 
 # Own executable: it replaces malloc & co. to count every heap allocation (Eigen's included).
 add_executable(model_no_allocation_test no_allocation_test.cpp)
-target_link_libraries(model_no_allocation_test PRIVATE lola_model GTest::gtest GTest::gtest_main)
+target_link_libraries(model_no_allocation_test PRIVATE lola_model lola_test_allocation_counter GTest::gtest GTest::gtest_main)
 target_compile_definitions(model_no_allocation_test PRIVATE
                            LOLA_ROBOT_DIR="${LOLA_TEST_ROBOT_DIR}")
 lola_target_warnings(model_no_allocation_test)

@@ -13,7 +13,7 @@ gtest_discover_tests(pattern_test TEST_PREFIX "pattern." PROPERTIES LABELS unit 
 
 # Own executable: it replaces malloc & co. to count every heap allocation.
 add_executable(pattern_no_allocation_test no_allocation_test.cpp)
-target_link_libraries(pattern_no_allocation_test PRIVATE lola_pattern GTest::gtest
+target_link_libraries(pattern_no_allocation_test PRIVATE lola_pattern lola_test_allocation_counter GTest::gtest
                       GTest::gtest_main)
 lola_target_warnings(pattern_no_allocation_test)
 gtest_discover_tests(pattern_no_allocation_test TEST_PREFIX "pattern." PROPERTIES LABELS unit

@@ -22,7 +22,7 @@ gtest_discover_tests(sim_physics_test PROPERTIES LABELS unit TIMEOUT 120)
 # Own executable: it replaces malloc & co. to count every heap allocation (Eigen's and
 # Bullet's included).
 add_executable(sim_no_allocation_test no_allocation_test.cpp)
-target_link_libraries(sim_no_allocation_test PRIVATE lola_sim_physics GTest::gtest
+target_link_libraries(sim_no_allocation_test PRIVATE lola_sim_physics lola_test_allocation_counter GTest::gtest
                       GTest::gtest_main)
 target_compile_definitions(sim_no_allocation_test PRIVATE
                            LOLA_ROBOT_DIR="${LOLA_SIM_TEST_ROBOT_DIR}")
