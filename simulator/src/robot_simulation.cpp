@@ -15,6 +15,7 @@
 
 #include "ground_contact.hpp"
 #include "joint_drives.hpp"
+#include "lola/model/inclination.hpp"
 #include "lola/model/kinematics.hpp"
 #include "multibody.hpp"
 #include "sensors.hpp"
@@ -60,20 +61,6 @@ const SimulationConfig& checked(const SimulationConfig& config) {
 
 bool finite(const Eigen::Isometry3d& pose) {
   return pose.matrix().allFinite();
-}
-
-/// [about x, about y] tilt of the base z axis (TruthState) and its rate for angular velocity w.
-void inclination(const Eigen::Matrix3d& r_wb, const Eigen::Vector3d& w, Eigen::Vector2d& angle,
-                 Eigen::Vector2d& rate) {
-  const Eigen::Vector3d z = r_wb.col(2);
-  const Eigen::Vector3d zdot = w.cross(z);
-  angle = {std::atan2(-z.y(), z.z()), std::atan2(z.x(), z.z())};
-  // The denominators vanish only with the base z axis horizontal along y (x), where the
-  // angle about x (y) is undefined; its rate is then reported as 0.
-  const double yz = z.y() * z.y() + z.z() * z.z();
-  const double xz = z.x() * z.x() + z.z() * z.z();
-  rate = {yz > 1e-12 ? (-zdot.y() * z.z() + z.y() * zdot.z()) / yz : 0.0,
-          xz > 1e-12 ? (zdot.x() * z.z() - z.x() * zdot.z()) / xz : 0.0};
 }
 
 }  // namespace
@@ -339,8 +326,9 @@ struct RobotSimulation::Impl {
                        angular_momentum_scratch);
     truth.com = data.com;
     truth.com_velocity = truth.linear_momentum / robot.model.total_mass();
-    inclination(base_pose.linear(), truth.base_angular_velocity, truth.inclination,
-                truth.inclination_rate);
+    const Eigen::Vector3d z_base = base_pose.linear().col(2);
+    truth.inclination = model::inclination(z_base);
+    truth.inclination_rate = model::inclination_rate(z_base, truth.base_angular_velocity);
     for (model::Side side : model::kSides) {
       const Eigen::Vector3d sole = data.frame_poses[description.sole_frames[side]].translation();
       truth.sole_position[side] = sole;

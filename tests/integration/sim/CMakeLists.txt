@@ -7,5 +7,7 @@ target_compile_definitions(sim_bus_test PRIVATE
   LOLA_BIN_DIR="$<TARGET_FILE_DIR:lola_sim>")
 add_dependencies(sim_bus_test lola_sim)
 lola_target_warnings(sim_bus_test)
-gtest_discover_tests(sim_bus_test PROPERTIES LABELS integration TIMEOUT 120
+# RUN_SERIAL: one case gates the realtime rate (1 kHz within 10%), which a parallel build or
+# test on the 2 cores would drag below.
+gtest_discover_tests(sim_bus_test PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE
                      ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")

@@ -16,14 +16,15 @@ inline Eigen::Vector2d inclination(const Eigen::Vector3d& z_axis) {
   return {std::atan2(-z_axis.y(), z_axis.z()), std::atan2(z_axis.x(), z_axis.z())};
 }
 
-/// d/dt inclination(z) for zdot = w x z [rad/s].
+/// d/dt inclination(z) for zdot = w x z [rad/s]. The denominators vanish only with z
+/// horizontal along y (x), where the angle about x (y) is undefined: its rate is then 0.
 inline Eigen::Vector2d inclination_rate(const Eigen::Vector3d& z_axis,
                                         const Eigen::Vector3d& angular_velocity) {
   const Eigen::Vector3d zd = angular_velocity.cross(z_axis);
   const double yz = z_axis.y() * z_axis.y() + z_axis.z() * z_axis.z();
   const double xz = z_axis.x() * z_axis.x() + z_axis.z() * z_axis.z();
-  return {(-zd.y() * z_axis.z() + z_axis.y() * zd.z()) / yz,
-          (zd.x() * z_axis.z() - z_axis.x() * zd.z()) / xz};
+  return {yz > 1e-12 ? (-zd.y() * z_axis.z() + z_axis.y() * zd.z()) / yz : 0.0,
+          xz > 1e-12 ? (zd.x() * z_axis.z() - z_axis.x() * zd.z()) / xz : 0.0};
 }
 
 }  // namespace lola::model
