@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test domain ids (each ctest test runs in its own process, in parallel with others):
-#   101-119 tests/unit/bus, 120-129 tests/integration/bus, 130-139 tests/integration/sim, 140-149 tests/integration/hal,
-#   150-199 tests/integration/compose, 200-209 tests/integration/planner; compose allocates
-#   10-99 for runs without --domain.
+#   101-119 unit/bus           120-129 integration/bus       130-135, 143 integration/sim
+#   136-139 integration/scenario 140-142 integration/hal     150-199 integration/compose
+#   200-209 integration/planner; compose allocates 10-99 for runs without --domain.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/support/CMakeLists.txt)
   add_subdirectory(support)
 endif()

@@ -20,6 +20,7 @@
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
 #include "lola_msgs/msg/HealthPubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
+#include "lola_msgs/msg/SimControlPubSubTypes.h"
 
 namespace {
 
@@ -241,6 +242,53 @@ TEST(SimBus, WithoutCommandsTheDrivesHoldThenDamp) {
   }
   EXPECT_TRUE(held);
   EXPECT_TRUE(damped);
+}
+
+TEST(SimBus, SimControlPausesResumesAndResets) {
+  constexpr int kDomain = 143;
+  auto sim = start_sim(kDomain, "--realtime");
+  BusClient bus(kDomain);
+  lola::bus::Writer<lola_msgs::msg::SimControlPubSubType> control(bus.participant,
+                                                                  lola::bus::topics::kSimControl);
+  ASSERT_TRUE(wait_ready(sim)) << sim.transcript();
+  ASSERT_TRUE(bus.matched());
+  ASSERT_TRUE(lola::bus::wait_until([&] { return control.matched() > 0; }, 20s, bus.shutdown));
+  State s{};
+  ASSERT_EQ(bus.state.wait_for_tick(300, 10s, s), WaitResult::kSample);
+  uint32_t sequence = 0;
+  auto send = [&](uint8_t command) {
+    lola_msgs::msg::SimControl c{};
+    c.sequence_number(++sequence);
+    c.command(command);
+    control.publish(c);
+  };
+  namespace sc = lola_msgs::msg::SimControl_Constants;
+  send(sc::PAUSE);
+  std::this_thread::sleep_for(200ms);  // the pause takes effect
+  ASSERT_TRUE(bus.state.latest(s));
+  const uint64_t paused_at = s.tick();
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(bus.state.latest(s));
+  EXPECT_EQ(s.tick(), paused_at) << "ticks advanced while paused";
+  send(sc::RUN);
+  EXPECT_EQ(bus.state.wait_for_tick(paused_at + 100, 5s, s), WaitResult::kSample)
+      << "no ticks after RUN";
+  send(sc::RESET);
+  // Back to tick 0 in the nominal posture: a tick far below the one before.
+  bool reset_seen = false;
+  const auto deadline = Clock::now() + 5s;
+  while (!reset_seen && Clock::now() < deadline) {
+    bus.state.wait(50ms);
+    bus.state.take_each(
+        [&](const State& x) { reset_seen = reset_seen || x.tick() + 50 < paused_at; });
+  }
+  EXPECT_TRUE(reset_seen) << "no tick near 0 after RESET";
+  const auto status = [&] {
+    send(sc::SHUTDOWN);
+    return sim.wait(10s);
+  }();
+  ASSERT_TRUE(status) << "still running after SHUTDOWN";
+  EXPECT_TRUE(status->success()) << status->describe();
 }
 
 /// The device/state stream of one lockstep run driven by a scripted controller.
