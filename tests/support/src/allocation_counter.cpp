@@ -33,6 +33,17 @@ AllocationCounter::~AllocationCounter() {
 long AllocationCounter::count() const {
   return g_allocations.load();
 }
+
+bool counter_sees_allocations() {
+  AllocationCounter counter;
+  void* raw = std::malloc(64);
+  escape(raw);
+  std::free(raw);
+  auto* object = new int(3);
+  escape(object);
+  delete object;
+  return counter.count() >= 2;
+}
 }  // namespace lola::test
 
 extern "C" {

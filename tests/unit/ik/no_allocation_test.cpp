@@ -1,39 +1,21 @@
 // The per-tick calls of lola_wbik allocate nothing: the chained local stabilizer and IK
 // (with clamped joints, damping and the resync blend), the resynchronization and the
-// position-level solve. This executable replaces malloc, calloc, realloc and the aligned
-// allocators (forwarding to glibc's) and counts the calls made while they run: operator new
-// alone would miss Eigen, whose heap memory comes from std::malloc.
+// position-level solve, counted by lola_test_allocation_counter (malloc & co. replaced).
 #include <gtest/gtest.h>
-#include <malloc.h>
 
-#include <atomic>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "ik_test_support.hpp"
 #include "lola/local_stabilizer_ik/local_stabilizer_ik.hpp"
 #include "lola/test/allocation_counter.hpp"
 
 using lola::test::AllocationCounter;
-using lola::test::escape;
 
 namespace lola::local_stabilizer_ik {
 namespace {
 
-TEST(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
-  long count = 0;
-  {
-    AllocationCounter counter;
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(100);
-    escape(v.data());
-    auto* p = new int(3);
-    escape(p);
-    delete p;
-    count = counter.count();
-  }
-  EXPECT_GE(count, 2);
+TEST(NoAllocation, TheCounterSeesMallocAndOperatorNew) {
+  EXPECT_TRUE(lola::test::counter_sees_allocations());
 }
 
 TEST(NoAllocation, ResynchronizeStepAndSolve) {

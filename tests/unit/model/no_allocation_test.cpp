@@ -1,36 +1,18 @@
-// The per-tick calls of lola_model allocate nothing. This executable replaces malloc, calloc,
-// realloc and the aligned allocators (forwarding to glibc's) and counts the calls made while a
-// tick runs: operator new alone would miss Eigen, whose heap memory comes from std::malloc.
+// The per-tick calls of lola_model allocate nothing, counted by lola_test_allocation_counter
+// (malloc & co. replaced, so Eigen's heap memory is seen too).
 #include <gtest/gtest.h>
-#include <malloc.h>
-
-#include <atomic>
-#include <cerrno>
-#include <cstdlib>
-#include <new>
 
 #include "lola/model/kinematics.hpp"
 #include "lola/model/robot_description.hpp"
 #include "lola/test/allocation_counter.hpp"
 
 using lola::test::AllocationCounter;
-using lola::test::escape;
 
 namespace lola::model {
 namespace {
 
-TEST(NoAllocation, TheCounterSeesEigenAndOperatorNew) {
-  long count = 0;
-  {
-    AllocationCounter counter;
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(100);
-    escape(v.data());
-    auto* p = new int(3);
-    escape(p);
-    delete p;
-    count = counter.count();
-  }
-  EXPECT_GE(count, 2);
+TEST(NoAllocation, TheCounterSeesMallocAndOperatorNew) {
+  EXPECT_TRUE(lola::test::counter_sees_allocations());
 }
 
 TEST(NoAllocation, PerTickCalls) {

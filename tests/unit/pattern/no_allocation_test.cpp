@@ -1,11 +1,6 @@
 // Evaluating a pattern, and reading a plan message into a pattern that reserved the message
-// bounds, allocate nothing. This executable replaces malloc & co. (forwarding to glibc's) and
-// counts the calls made while the per-tick work runs; operator new ends in malloc too.
+// bounds, allocate nothing, counted by lola_test_allocation_counter (malloc & co. replaced).
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cerrno>
-#include <cstdlib>
 
 #include "lola/pattern/message_translators.hpp"
 #include "lola/pattern/plan_follower.hpp"
@@ -13,21 +8,12 @@
 #include "test_patterns.hpp"
 
 using lola::test::AllocationCounter;
-using lola::test::escape;
 
 namespace lola::pattern {
 namespace {
 
-TEST(NoAllocation, TheCounterSeesOperatorNew) {
-  long count = 0;
-  {
-    AllocationCounter counter;
-    auto* p = new std::vector<int>(100);
-    asm volatile("" : : "g"(p) : "memory");
-    delete p;
-    count = counter.count();
-  }
-  EXPECT_GE(count, 1);
+TEST(NoAllocation, TheCounterSeesMallocAndOperatorNew) {
+  EXPECT_TRUE(lola::test::counter_sees_allocations());
 }
 
 TEST(NoAllocation, EvaluateAndReadingAMessage) {

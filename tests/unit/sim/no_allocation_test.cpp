@@ -1,20 +1,12 @@
-// RobotSimulation::step() allocates nothing. This executable replaces malloc, calloc, realloc
-// and the aligned allocators (forwarding to glibc's) and counts the calls made while ticks
-// run: operator new alone would miss Eigen and Bullet, whose heap memory comes from malloc.
+// RobotSimulation::step() allocates nothing, counted by lola_test_allocation_counter (malloc &
+// co. replaced: Eigen and Bullet take their heap memory from malloc).
 #include <gtest/gtest.h>
-#include <malloc.h>
-
-#include <atomic>
-#include <cerrno>
-#include <cstdlib>
-#include <string>
 
 #include "lola/model/robot_description.hpp"
 #include "lola/sim/robot_simulation.hpp"
 #include "lola/test/allocation_counter.hpp"
 
 using lola::test::AllocationCounter;
-using lola::test::escape;
 
 namespace lola::sim {
 namespace {
@@ -25,14 +17,7 @@ model::Robot lola_robot() {
 }
 
 TEST(SimNoAllocation, TheCounterSeesMallocAndOperatorNew) {
-  long count = 0;
-  {
-    AllocationCounter counter;
-    std::string* text = new std::string(100, 'x');
-    delete text;
-    count = counter.count();
-  }
-  EXPECT_GE(count, 2);
+  EXPECT_TRUE(lola::test::counter_sees_allocations());
 }
 
 TEST(SimNoAllocation, StepsWithPushesModeChangesAndAFallAllocateNothing) {

@@ -16,6 +16,10 @@ class AllocationCounter {
   long count() const;
 };
 
+/// True if a counter sees both a std::malloc (Eigen's path) and an operator new: the check
+/// each no-allocation test runs first, that the replacement is linked into its executable.
+bool counter_sees_allocations();
+
 /// Keeps the compiler from eliding an allocation whose memory is otherwise unused.
 inline void escape(const void* pointer) {
   asm volatile("" : : "g"(pointer) : "memory");
