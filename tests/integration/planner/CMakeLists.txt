@@ -8,5 +8,7 @@ target_compile_definitions(planner_bus_test PRIVATE
   LOLA_PLANNER="$<TARGET_FILE:lola_planner>")
 add_dependencies(planner_bus_test lola_planner)
 lola_target_warnings(planner_bus_test)
-gtest_discover_tests(planner_bus_test PROPERTIES LABELS integration TIMEOUT 120
+# RUN_SERIAL: the restart case times a rebuild against a ticking bus; a loaded machine makes
+# the restart so late that the plans share no pending step.
+gtest_discover_tests(planner_bus_test PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE
                      ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")

@@ -126,8 +126,8 @@ void wait_ready(const lola::test::Process& p) {
 }
 
 TEST(PlannerBus, StandsWithoutACommandAndAnswersEachCommandOnce) {
-  Bus bus(200);
-  auto planner = start_planner(200);
+  Bus bus(5);
+  auto planner = start_planner(5);
   wait_ready(planner);
   const auto standing = bus.plan(1, 5000ms);
   ASSERT_TRUE(standing) << planner.transcript();
@@ -161,11 +161,11 @@ TEST(PlannerBus, StandsWithoutACommandAndAnswersEachCommandOnce) {
 }
 
 TEST(PlannerBus, ARestartedPlannerRebuildsThePlanItsConsumersFollow) {
-  Bus bus(201);
+  Bus bus(6);
   std::optional<Plan> before;
   uint64_t walk_tick = 0;
   {
-    auto planner = start_planner(201);
+    auto planner = start_planner(6);
     wait_ready(planner);
     ASSERT_TRUE(bus.plan(1, 5000ms));
     walk_tick = bus.tick.load();
@@ -184,7 +184,7 @@ TEST(PlannerBus, ARestartedPlannerRebuildsThePlanItsConsumersFollow) {
     planner.send_signal(SIGKILL);
     planner.wait(5000ms);
   }
-  auto restarted = start_planner(201);
+  auto restarted = start_planner(6);
   wait_ready(restarted);
   const auto rebuilt = bus.plan(before->revision() + 1, 5000ms);
   ASSERT_TRUE(rebuilt) << restarted.transcript();
