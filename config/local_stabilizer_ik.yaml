@@ -26,8 +26,8 @@ ik:
 
 # Local stabilization, hybrid force/position control (LocalStabilizerConfig).
 stabilizer:
-  inclination_stiffness: {x: 300.0, y: 300.0}    # K_p, inclination error -> restoring torque [N m/rad]
-  inclination_damping: {x: 30.0, y: 30.0}        # K_d, inclination rate error -> torque [N m s/rad]
+  inclination_stiffness: {x: 1000.0, y: 1000.0}   # K_p, inclination error -> restoring torque [N m/rad]
+  inclination_damping: {x: 100.0, y: 100.0}      # K_d, inclination rate error -> torque [N m s/rad]
   max_torque_modification: {x: 25.0, y: 50.0}    # T_max, |restoring torque| [N m]
   cop_margin: 0.01                               # desired CoPs this far inside the sole edges [m]
   foot_torque_damping: {x: 10.0, y: 50.0}        # D, foot torque admittance: rate = torque error / D [N m s/rad]
@@ -39,3 +39,9 @@ stabilizer:
   max_height_difference: 0.03                    # |left - right sole height modification| [m]
   max_height_rate: 0.1                           # its rate [m/s]
   fade_time: 0.1                                 # switching the stabilization on or off [s]
+
+# The node (lola_local_stabilizer_ik).
+time_mode: realtime         # realtime | lockstep (--lockstep): reader QoS, DESIGN.md section 4
+resync_gap_s: 0.02          # a sensor tick this long after the last command: resynchronize [s]
+modification_period_s: 0.02 # control/modification at each touchdown and at least this often [s]
+sensors_stale_s: 0.1        # no sensors for this long: health STALE [s]

@@ -6,8 +6,15 @@ add_library(lola_wbik
   src/damped_least_squares.cpp
   src/local_stabilizer.cpp
   src/local_stabilizer_ik.cpp
+  src/pattern_targets.cpp
   src/task_kinematics.cpp
   src/whole_body_ik.cpp)
 target_include_directories(lola_wbik PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lola_wbik PUBLIC lola_model lola_config)
+target_link_libraries(lola_wbik PUBLIC lola_model lola_config lola_pattern)
 lola_target_warnings(lola_wbik)
+
+# lola_local_stabilizer_ik: the process (src/node.cpp; README.md lists its ports).
+add_executable(lola_local_stabilizer_ik src/main.cpp src/node.cpp)
+target_link_libraries(lola_local_stabilizer_ik PRIVATE lola_wbik lola_bus)
+target_compile_definitions(lola_local_stabilizer_ik PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lola_target_warnings(lola_local_stabilizer_ik)

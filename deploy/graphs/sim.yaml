@@ -1,9 +1,9 @@
 # The simulation graph that `deploy/compose run --scenario F` plays a scenario on:
-# simulator -> hal -> (controllers) -> hal -> simulator, and lola_scenario, which publishes
-# the scenario's commands and pushes, measures it and ends the graph. The walking
-# controllers (planner, local_stabilizer_ik, observer, mpc_stabilizer) join it as they land.
+# simulator -> hal -> local_stabilizer_ik -> hal -> simulator, the planner feeding the plan,
+# and lola_scenario, which publishes the scenario's commands and pushes, measures it and ends
+# the graph. (observer and mpc_stabilizer join it with the issue "Predictive stabilization".)
 name: sim
-description: "simulator, hal and the scenario player"
+description: "simulator, hal, planner, local_stabilizer_ik and the scenario player"
 vars:                                    # paths relative to the repository root (the components' cwd)
   mode: --lockstep                       # or --realtime
   sim_config: config/lola_sim.yaml     # compose run: the scenario's (seed, terrain, start_paused)
@@ -18,15 +18,29 @@ components:
     required: true
   hal:
     executable: lola_hal
-    args: [--config, "${root}/config/hal.yaml"]
+    args: [--config, "${root}/config/hal.yaml", "${mode}"]
     depends_on: [sim]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  planner:
+    executable: lola_planner
+    args: [--config, "${root}/config/planner.yaml"]
+    depends_on: [hal]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  lsik:
+    executable: lola_local_stabilizer_ik
+    args: [--config, "${root}/config/local_stabilizer_ik.yaml", "${mode}"]
+    depends_on: [planner]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
     required: true
   scenario:
     executable: lola_scenario
     args: [--scenario, "${scenario}", --out, "${out}", --sim-paused]
-    depends_on: [hal]
+    depends_on: [lsik]
     ready: {line: READY, timeout_s: 60}
     restart: {policy: never}
     required: true

@@ -69,7 +69,10 @@ class SimulatorNode {
       handle_control();
       if (shutdown_requested_) break;
       if (paused_) {
+        // A device in standby keeps reporting its state, so that consumers that start
+        // later learn the tick (the same tick: nothing advances).
         ctx_.shutdown().wait_for(10ms);
+        if (++paused_waits_ % 10 == 0) publish();
         continue;
       }
       handle_pushes();
@@ -283,6 +286,7 @@ class SimulatorNode {
   const SimNodeConfig& config_;
   const bool lockstep_;
   bool paused_;  // before the first RUN when device.start_paused, or after a PAUSE
+  uint64_t paused_waits_ = 0;  // 10 ms waits while paused: the state is republished every 10th
   RobotSimulation sim_;
   device::CommandChecker checker_;
   device::DeviceWatchdog watchdog_;

@@ -74,7 +74,9 @@ bool CommandGate::on_device_tick(uint64_t state_tick, device::JointSetpoints& ou
     out.velocity.setZero();
     return true;
   }
-  if (last_.tick > state_tick) return false;  // the command for state_tick + 1 is already there
+  // The controller answers sample k with the command for k + 1 after this call, so sample k
+  // checks the command for tick k (the answer to sample k - 1): a miss only if that is absent.
+  if (last_.tick >= state_tick) return false;
   const uint64_t silent = state_tick + 1 - last_.tick;
   ++misses_;
   out.velocity = last_.velocity;

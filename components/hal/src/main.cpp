@@ -13,13 +13,20 @@ int main(int argc, char** argv) {
   lola::hal::HalConfig config;
   std::string urdf = LOLA_SOURCE_DIR "/config/robot/lola.urdf";
   std::string robot_file = LOLA_SOURCE_DIR "/config/robot/lola.yaml";
-  bool lockstep = false;
+  bool lockstep = false, realtime = false;
   node.cli().add("--urdf", "FILE", "robot URDF (default config/robot/lola.urdf)", &urdf);
   node.cli().add("--robot", "FILE", "robot description YAML (default config/robot/lola.yaml)",
                  &robot_file);
   node.cli().add_switch("--lockstep", "reliable readers (the graph runs in lockstep)", &lockstep);
+  node.cli().add_switch("--realtime", "newest-sample readers (the graph runs in realtime)",
+                        &realtime);
   if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;
+  if (lockstep && realtime) {
+    lola::log::error("--lockstep and --realtime exclude each other");
+    return 2;
+  }
   if (lockstep) config.time_mode = "lockstep";
+  if (realtime) config.time_mode = "realtime";
   if (config.sensors.contact_off_force > config.sensors.contact_on_force) {
     lola::log::error(node.options().config_file,
                      ": sensors.contact_off_force is above contact_on_force");

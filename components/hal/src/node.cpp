@@ -146,8 +146,12 @@ class HalNode {
       converter_.reset();
       gate_.reset();
     }
-    if (have_sample_ && raw_.tick == sample_.tick) {  // a re-delivery (e.g. a device's resend)
+    if (have_sample_ && raw_.tick == sample_.tick) {
+      // A re-delivery, or a paused device reporting its standby state: the same sensors
+      // again for consumers that joined late (they ignore a tick they answered); the
+      // command gate already handled this tick.
       samples_duplicate_.fetch_add(1, std::memory_order_relaxed);
+      sensors_out_.publish(sensors_msg_);
       return;
     }
     if (!converter_.convert(raw_, sample_)) {

@@ -196,7 +196,9 @@ TEST_F(CommandGateTest, HoldsThePostureItFoundUntilTheFirstCommand) {
 TEST_F(CommandGateTest, ForwardsGoodCommandsAndRejectsJumps) {
   ASSERT_TRUE(gate_.accept(command_for(101), 101, out_).ok());
   EXPECT_EQ(gate_.mode(), GateMode::kForwarding);
-  EXPECT_FALSE(gate_.on_device_tick(100, out_)) << "the command for 101 is there";
+  EXPECT_FALSE(gate_.on_device_tick(101, out_))
+      << "the command for 101 is there, the one for 102 is on its way";
+  EXPECT_EQ(gate_.misses(), 0u);
   auto jump = command_for(102);
   jump.position[3] += 0.2;  // 0.2 rad in 1 ms: 200 rad/s
   const auto c = gate_.accept(jump, 102, out_);
@@ -211,8 +213,10 @@ TEST_F(CommandGateTest, ExtrapolatesThenHoldsThenDamps) {
   auto moving = command_for(101);
   moving.velocity[5] = 0.5;
   ASSERT_TRUE(gate_.accept(moving, 101, out_).ok());
-  // The controller goes silent after tick 101.
-  for (uint64_t k = 101; k <= 105; ++k) {
+  // The controller goes silent after tick 101: sample 101 still waits for its answer, the
+  // command for 102, so sample 102 is the first miss.
+  EXPECT_FALSE(gate_.on_device_tick(101, out_));
+  for (uint64_t k = 102; k <= 105; ++k) {
     ASSERT_TRUE(gate_.on_device_tick(k, out_));
     EXPECT_EQ(gate_.mode(), GateMode::kExtrapolating) << k;
     EXPECT_EQ(out_.tick, k + 1);

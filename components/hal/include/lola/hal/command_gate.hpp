@@ -52,8 +52,9 @@ class CommandGate {
   device::CommandCheck accept(const device::JointSetpoints& in, uint64_t now,
                               device::JointSetpoints& out);
 
-  /// At a new device sample of tick `state_tick`: if the controller missed the command for
-  /// it (or there is no controller yet), fills `out` with the gate's own command for
+  /// At a new device sample of tick `state_tick`: if the controller missed its command for
+  /// tick state_tick (its answer to the sample before; the answer to this one comes after
+  /// this call), or there is no controller yet, fills `out` with the gate's own command for
   /// state_tick + 1 and returns true. `measured` is the sample's joint position (held while
   /// idle).
   bool on_device_tick(uint64_t state_tick, device::JointSetpoints& out);

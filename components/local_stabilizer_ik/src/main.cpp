@@ -1,0 +1,51 @@
+// lola_local_stabilizer_ik: w_mod -> local stabilization -> whole-body IK -> joint commands.
+#include <optional>
+
+#include "lola/bus/node.hpp"
+#include "lola/model/robot_description.hpp"
+#include "node.hpp"
+
+int main(int argc, char** argv) {
+  lola::bus::NodeMain node(
+      "lola_local_stabilizer_ik",
+      "Follows the walking plan with hybrid force/position control and whole-body IK:\n"
+      "sensors and plan in, control/joint_command and control/modification out\n"
+      "(see components/local_stabilizer_ik/README.md).");
+  lola::local_stabilizer_ik::NodeConfig config;
+  std::string urdf = LOLA_SOURCE_DIR "/config/robot/lola.urdf";
+  std::string robot_file = LOLA_SOURCE_DIR "/config/robot/lola.yaml";
+  bool lockstep = false, realtime = false;
+  node.cli().add("--urdf", "FILE", "robot URDF (default config/robot/lola.urdf)", &urdf);
+  node.cli().add("--robot", "FILE", "robot description YAML (default config/robot/lola.yaml)",
+                 &robot_file);
+  node.cli().add_switch("--lockstep", "reliable readers (the graph runs in lockstep)", &lockstep);
+  node.cli().add_switch("--realtime", "newest-sample readers (the graph runs in realtime)",
+                        &realtime);
+  if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;
+  if (lockstep && realtime) {
+    lola::log::error("--lockstep and --realtime exclude each other");
+    return 2;
+  }
+  if (lockstep) config.time_mode = "lockstep";
+  if (realtime) config.time_mode = "realtime";
+  std::optional<lola::model::Robot> robot;
+  try {
+    robot.emplace(lola::model::load_robot(urdf, robot_file));
+  } catch (const lola::config::ConfigError& e) {
+    lola::log::error(e.what());
+    return 1;
+  }
+  if (robot->model.joint_count() != 24) {
+    lola::log::error(urdf, ": ", robot->model.joint_count(),
+                     " actuated joints; the bus carries exactly 24");
+    return 1;
+  }
+  try {
+    return node.run([&](lola::bus::NodeContext& ctx) {
+      return lola::local_stabilizer_ik::run_local_stabilizer_ik_node(ctx, *robot, config);
+    });
+  } catch (const std::exception& e) {  // the controller refuses its config (e.g. K tick > 1)
+    lola::log::error(node.options().config_file, ": ", e.what());
+    return 1;
+  }
+}

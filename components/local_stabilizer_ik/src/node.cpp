@@ -1,0 +1,328 @@
+// local_stabilizer_ik: w_mod -> hybrid force/position control -> whole-body IK -> q_d, qdot_d
+// at every device tick (DESIGN.md sections 4, 5).
+//
+// Ports (QoS from components/bus/include/lola/bus/topics.hpp):
+//   in   rt/lola/sensors               SensorState           from the hal, 1 kHz: each sample
+//                                                            of tick k is answered at once
+//   in   rt/lola/plan                  WalkingPlan           w_id, latched; PlanFollower
+//                                                            switches revisions at their tick
+//   out  rt/lola/control/joint_command JointCommand          tick k + 1, state_tick k
+//   out  rt/lola/control/modification  ExecutedModification  at each touchdown (actual sole
+//                                                            pose) and every
+//                                                            modification_period_s
+//   out  rt/lola/health                Health                state, counters
+// Both inputs are handled on the middleware's receive thread (CallbackReader: the command
+// leaves within the callback of its sample), serialized by one mutex.
+//
+// Resynchronization: at the first sample, after the device tick went back (a simulator
+// reset) and after a gap of resync_gap_s without commands (this process was stalled and the
+// hal held the robot), the controller restarts from the measured posture and blends to w_mod
+// (LocalStabilizerIk::resynchronize), so the first command is the posture the robot has.
+//
+// Not yet: Delta w from rt/lola/stabilizer and the observer's estimate (issue "Predictive
+// stabilization"); w_mod = w_id and the inclination is the hal's measurement until then.
+#include "node.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+
+#include "lola/bus/endpoints.hpp"
+#include "lola/bus/periodic.hpp"
+#include "lola/local_stabilizer_ik/pattern_targets.hpp"
+#include "lola/pattern/plan_follower.hpp"
+#include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
+#include "lola_msgs/msg/JointCommandPubSubTypes.h"
+#include "lola_msgs/msg/SensorStatePubSubTypes.h"
+#include "lola_msgs/msg/WalkingPlanPubSubTypes.h"
+
+namespace lola::local_stabilizer_ik {
+namespace {
+
+using namespace std::chrono_literals;
+namespace valid = lola_msgs::msg::SensorState_Constants;
+
+bool worth_logging(int64_t count) {
+  while (count >= 10 && count % 10 == 0)
+    count /= 10;
+  return count == 1;
+}
+
+void from_message(const lola_msgs::msg::SensorState& m, SensorInput& s) {
+  const int n = static_cast<int>(s.joint_position.size());
+  s.joint_position = Eigen::Map<const Eigen::VectorXd>(m.joint_position().data(), n);
+  s.inclination = {m.inclination()[0], m.inclination()[1]};
+  s.inclination_rate = {m.inclination_rate()[0], m.inclination_rate()[1]};
+  s.inclination_valid = (m.valid() & valid::VALID_IMU) != 0;
+  const uint32_t foot_bits[2] = {valid::VALID_FOOT_LEFT, valid::VALID_FOOT_RIGHT};
+  for (int f = 0; f < 2; ++f) {
+    s.sole_wrench[f].force = Eigen::Map<const Eigen::Vector3d>(m.foot_wrench()[f].force().data());
+    s.sole_wrench[f].torque = Eigen::Map<const Eigen::Vector3d>(m.foot_wrench()[f].torque().data());
+    s.sole_wrench_valid[f] = (m.valid() & foot_bits[f]) != 0;
+    s.contact[f] = m.foot_contact()[f];
+  }
+}
+
+double heading_of(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+class LocalStabilizerIkNode {
+ public:
+  LocalStabilizerIkNode(bus::NodeContext& ctx, const model::Robot& robot, const NodeConfig& config)
+      : ctx_(ctx),
+        config_(config),
+        controller_(robot, config.algorithm),
+        resync_gap_ticks_(static_cast<uint64_t>(std::llround(config.resync_gap_s / config.algorithm.tick_s))),
+        modification_period_ticks_(static_cast<uint64_t>(
+            std::max(1LL, std::llround(config.modification_period_s / config.algorithm.tick_s)))),
+        command_out_(ctx.participant(), bus::topics::kJointCommand),
+        modification_out_(ctx.participant(), bus::topics::kModification),
+        commands_published_(ctx.health().counter("commands_published")),
+        samples_without_plan_(ctx.health().counter("samples_without_plan")),
+        samples_invalid_(ctx.health().counter("samples_invalid")),
+        resyncs_(ctx.health().counter("resyncs")),
+        plans_accepted_(ctx.health().counter("plans_accepted")),
+        plans_refused_(ctx.health().counter("plans_refused")),
+        touchdowns_(ctx.health().counter("touchdowns")),
+        compute_us_max_(ctx.health().counter("compute_us_max")) {
+    sensors_.joint_position = Eigen::VectorXd::Zero(robot.model.joint_count());
+    const char* profile =
+        config.time_mode == "lockstep" ? bus::profiles::kStream : bus::profiles::kStreamLatest;
+    plan_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>>(
+        ctx.participant(), bus::topics::kPlan,
+        [this](const lola_msgs::msg::WalkingPlan& m) { on_plan(m); });
+    sensors_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>>(
+        ctx.participant(), bus::topics::kSensors,
+        [this](const lola_msgs::msg::SensorState& m) { on_sensors(m); }, profile);
+    ctx.health().watch("sensors", sensors_in_->counters());
+    ctx.health().watch("plan", plan_in_->counters());
+    ctx.health().watch("joint_command", command_out_.counters());
+    ctx.health().watch("modification", modification_out_.counters());
+  }
+
+  int run() {
+    // READY once a plan is there and both ends of the loop are matched: from then on every
+    // sensor sample is answered (a lockstep device may start).
+    ctx_.health().set_state(bus::HealthState::kStarting, "waiting for a plan, sensors and the hal");
+    while (!ready_to_command()) {
+      if (ctx_.shutdown().wait_for(5ms)) return 0;
+    }
+    ctx_.announce_ready();
+    while (!ctx_.shutdown().wait_for(10ms))
+      update_health();
+    return 0;
+  }
+
+ private:
+  bool ready_to_command() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return (plans_.has_plan() || plans_.has_pending()) && sensors_in_->matched() > 0 &&
+           command_out_.matched() > 0;
+  }
+
+  void on_plan(const lola_msgs::msg::WalkingPlan& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    switch (plans_.offer(m)) {
+      case pattern::PlanFollower::Offer::kAccepted:
+        ++plans_accepted_;
+        break;
+      case pattern::PlanFollower::Offer::kStale:
+        break;
+      case pattern::PlanFollower::Offer::kRefused:
+      case pattern::PlanFollower::Offer::kOverflow:
+        ++plans_refused_;
+        log::warn("plan revision ", m.revision(), " refused: ", plans_.problem());
+        note_problem("plan refused: " + plans_.problem());
+        break;
+    }
+  }
+
+  void on_sensors(const lola_msgs::msg::SensorState& m) {
+    const int64_t begin_ns = bus::monotonic_ns();
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_sample_ns_ = begin_ns;
+    const uint64_t tick = m.tick();
+    const uint64_t command_tick = tick + 1;
+    if (have_commanded_ && tick <= last_state_tick_) {
+      if (tick == last_state_tick_) return;  // a redelivery: answered already
+      log::warn("sensor tick went back from ", last_state_tick_, " to ", tick,
+                ": device restarted, resynchronizing");
+      synchronized_ = false;
+    }
+    plans_.advance(command_tick);
+    if (!plans_.has_plan()) {
+      if (worth_logging(++samples_without_plan_)) log::warn("sensor tick ", tick, ": no plan yet");
+      return;
+    }
+    const pattern::WalkingPattern& plan = plans_.active();
+    plan.evaluate(plan.time_of(command_tick), sample_);
+    to_task_targets(sample_, targets_);
+    from_message(m, sensors_);
+    if (!sensors_.joint_position.allFinite() || (m.valid() & valid::VALID_JOINTS) == 0) {
+      // The hal forwards only checked samples; a sample without joints cannot be answered.
+      if (worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": joints not valid");
+      return;
+    }
+    if (synchronized_ && have_commanded_ && tick > last_state_tick_ + resync_gap_ticks_) {
+      log::warn("no command for ", tick - last_state_tick_, " ticks: resynchronizing");
+      synchronized_ = false;
+    }
+    try {
+      if (!synchronized_) {
+        controller_.resynchronize(sensors_, targets_);
+        synchronized_ = true;
+        ++resyncs_;
+        track_touchdowns(/*reset=*/true);
+      }
+      const JointSetpoint& setpoint = controller_.step(targets_, sensors_);
+      publish_command(setpoint, command_tick, tick, m.stamp_ns());
+    } catch (const std::exception& e) {
+      if (worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": ", e.what());
+      note_problem(e.what());
+      return;
+    }
+    have_commanded_ = true;
+    last_state_tick_ = tick;
+    const bool touchdown = track_touchdowns(/*reset=*/false);
+    if (touchdown || command_tick >= last_modification_tick_ + modification_period_ticks_)
+      publish_modification(command_tick, m.stamp_ns());
+    const int64_t us = (bus::monotonic_ns() - begin_ns) / 1000;
+    if (us > compute_us_max_.load(std::memory_order_relaxed)) compute_us_max_.store(us);
+  }
+
+  void publish_command(const JointSetpoint& s, uint64_t command_tick, uint64_t state_tick,
+                       int64_t state_stamp_ns) {
+    command_msg_.tick(command_tick);
+    command_msg_.stamp_ns(state_stamp_ns + static_cast<int64_t>(std::llround(config_.algorithm.tick_s * 1e9)));
+    command_msg_.state_tick(state_tick);
+    command_msg_.sequence_number(++sequence_);
+    command_msg_.mode(lola_msgs::msg::JointCommand_Constants::MODE_POSITION);
+    Eigen::Map<Eigen::VectorXd>(command_msg_.position().data(), 24) = s.position;
+    Eigen::Map<Eigen::VectorXd>(command_msg_.velocity().data(), 24) = s.velocity;
+    command_out_.publish(command_msg_);
+    ++commands_published_;
+  }
+
+  /// Planned swing -> stance of a foot is a touchdown at the executed sole pose (what the
+  /// IK holds the stance foot at from now on). True at a new touchdown.
+  bool track_touchdowns(bool reset) {
+    bool touchdown = false;
+    for (int f = 0; f < 2; ++f) {
+      const bool swing = !targets_.contact[f];
+      if (reset) {
+        in_swing_[f] = swing;
+        continue;
+      }
+      if (swing) {
+        if (sample_.footstep >= 0 &&
+            sample_.footstep < static_cast<int>(plans_.active().footsteps.size()))
+          swing_step_index_[f] = plans_.active().footsteps[sample_.footstep].index;
+      } else if (in_swing_[f]) {
+        const FootTarget& foot = controller_.executed_targets().feet[f];
+        ++touchdown_count_;
+        ++touchdowns_;
+        modification_msg_.touchdown_count(touchdown_count_);
+        modification_msg_.touchdown_step_index(swing_step_index_[f]);
+        modification_msg_.touchdown_side(static_cast<uint8_t>(f));
+        modification_msg_.touchdown_tick(last_state_tick_ + 1);
+        modification_msg_.touchdown_position() = {foot.position.x(), foot.position.y(),
+                                                  foot.position.z()};
+        modification_msg_.touchdown_yaw(heading_of(foot.orientation));
+        touchdown = true;
+      }
+      in_swing_[f] = swing;
+    }
+    return touchdown;
+  }
+
+  void publish_modification(uint64_t command_tick, int64_t state_stamp_ns) {
+    const TaskTargets& executed = controller_.executed_targets();
+    modification_msg_.tick(command_tick);
+    modification_msg_.stamp_ns(state_stamp_ns + static_cast<int64_t>(std::llround(config_.algorithm.tick_s * 1e9)));
+    modification_msg_.plan_revision(plans_.active().revision);
+    modification_msg_.fade(0.0);  // no stabilizer modification yet
+    const Eigen::Vector3d com = executed.com_position - sample_.com_position;
+    const Eigen::Vector3d com_rate = executed.com_velocity - sample_.com_velocity;
+    modification_msg_.com_offset() = {com.x(), com.y()};
+    modification_msg_.com_velocity_offset() = {com_rate.x(), com_rate.y()};
+    Eigen::Vector3d swing = Eigen::Vector3d::Zero();
+    for (int f = 0; f < 2; ++f)
+      if (!targets_.contact[f]) swing = executed.feet[f].position - sample_.feet[f].position;
+    modification_msg_.swing_foot_offset() = {swing.x(), swing.y(), swing.z()};
+    modification_out_.publish(modification_msg_);
+    last_modification_tick_ = command_tick;
+  }
+
+  void note_problem(const std::string& what) {
+    std::snprintf(last_problem_.data(), last_problem_.size(), "%s", what.c_str());
+    last_problem_ns_ = bus::monotonic_ns();
+  }
+
+  void update_health() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int64_t now = bus::monotonic_ns();
+    if (!have_commanded_) {
+      ctx_.health().set_state(bus::HealthState::kOk, "waiting for the first sensor sample");
+    } else if (static_cast<double>(now - last_sample_ns_) * 1e-9 > config_.sensors_stale_s) {
+      ctx_.health().set_state(bus::HealthState::kStale, "no fresh sensors: not commanding");
+    } else if (now - last_problem_ns_ < 1000000000LL) {
+      ctx_.health().set_state(bus::HealthState::kDegraded, last_problem_.data());
+    } else if (controller_.resync_weight() > 0.0) {
+      ctx_.health().set_state(bus::HealthState::kOk, "blending from the measured posture");
+    } else {
+      ctx_.health().set_state(bus::HealthState::kOk);
+    }
+    ctx_.health().set_tick(last_state_tick_);
+  }
+
+  bus::NodeContext& ctx_;
+  const NodeConfig& config_;
+  std::mutex mutex_;  // guards everything below (two receive callbacks and the health loop)
+  LocalStabilizerIk controller_;
+  const uint64_t resync_gap_ticks_;
+  const uint64_t modification_period_ticks_;
+  pattern::PlanFollower plans_;
+  pattern::PatternSample sample_;
+  TaskTargets targets_;
+  SensorInput sensors_;
+  bus::Writer<lola_msgs::msg::JointCommandPubSubType> command_out_;
+  bus::Writer<lola_msgs::msg::ExecutedModificationPubSubType> modification_out_;
+  std::atomic<int64_t>& commands_published_;
+  std::atomic<int64_t>& samples_without_plan_;
+  std::atomic<int64_t>& samples_invalid_;
+  std::atomic<int64_t>& resyncs_;
+  std::atomic<int64_t>& plans_accepted_;
+  std::atomic<int64_t>& plans_refused_;
+  std::atomic<int64_t>& touchdowns_;
+  std::atomic<int64_t>& compute_us_max_;
+  lola_msgs::msg::JointCommand command_msg_{};
+  lola_msgs::msg::ExecutedModification modification_msg_{};
+  uint32_t sequence_ = 0;
+  uint32_t touchdown_count_ = 0;
+  bool synchronized_ = false;
+  bool have_commanded_ = false;
+  uint64_t last_state_tick_ = 0;
+  uint64_t last_modification_tick_ = 0;
+  std::array<bool, 2> in_swing_{false, false};
+  std::array<uint32_t, 2> swing_step_index_{0, 0};
+  int64_t last_sample_ns_ = 0;
+  int64_t last_problem_ns_ = -(1LL << 62);
+  std::array<char, 200> last_problem_{};
+  // Declared last: destroyed first, so no callback runs on a half-destroyed node.
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>> sensors_in_;
+};
+
+}  // namespace
+
+int run_local_stabilizer_ik_node(bus::NodeContext& ctx, const model::Robot& robot,
+                                 const NodeConfig& config) {
+  LocalStabilizerIkNode node(ctx, robot, config);
+  return node.run();
+}
+
+}  // namespace lola::local_stabilizer_ik

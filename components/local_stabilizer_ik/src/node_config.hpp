@@ -1,0 +1,31 @@
+// Parameters of the lola_local_stabilizer_ik process (config/local_stabilizer_ik.yaml): the
+// algorithm's (LocalStabilizerIkConfig, at the top level of the file) and the node's own.
+#pragma once
+
+#include <string>
+
+#include "lola/local_stabilizer_ik/local_stabilizer_ik.hpp"
+
+namespace lola::local_stabilizer_ik {
+
+struct NodeConfig {
+  LocalStabilizerIkConfig algorithm;
+  std::string time_mode = "realtime";  // reader QoS: realtime (newest sample) | lockstep (all)
+  // A sensor tick this far after the last commanded one: the node was stalled and the hal
+  // held the robot; resynchronize to the measured posture instead of jumping [s].
+  double resync_gap_s = 0.02;
+  // control/modification is published at every touchdown and at least this often [s].
+  double modification_period_s = 0.02;
+  // No sensors for this long: health STALE [s].
+  double sensors_stale_s = 0.1;
+  template <class V>
+  void visit(V& v) {
+    algorithm.visit(v);
+    v.choice("time_mode", time_mode, {"realtime", "lockstep"}, "reader QoS (DESIGN.md section 4)");
+    v.field("resync_gap_s", resync_gap_s, "[s]", config::Range{0.002, 10.0});
+    v.field("modification_period_s", modification_period_s, "[s]", config::Range{0.001, 10.0});
+    v.field("sensors_stale_s", sensors_stale_s, "[s]", config::Range{0.002, 10.0});
+  }
+};
+
+}  // namespace lola::local_stabilizer_ik
