@@ -48,6 +48,8 @@ endif()
 add_subdirectory(tools/bus_probe)
 if(TARGET lola_model)
   add_subdirectory(tools/scenario)
+  add_subdirectory(tools/closed_loop)
+  add_subdirectory(components/record)
 endif()
 
 if(LOLA_BUILD_TESTS)

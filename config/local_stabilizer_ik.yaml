@@ -26,11 +26,11 @@ ik:
 
 # Local stabilization, hybrid force/position control (LocalStabilizerConfig).
 stabilizer:
-  inclination_stiffness: {x: 1000.0, y: 1000.0}   # K_p, inclination error -> restoring torque [N m/rad]
-  inclination_damping: {x: 100.0, y: 100.0}      # K_d, inclination rate error -> torque [N m s/rad]
+  inclination_stiffness: {x: 825.0, y: 825.0}     # K_p, inclination error -> restoring torque [N m/rad]
+  inclination_damping: {x: 250.0, y: 250.0}      # K_d, inclination rate error -> torque [N m s/rad]
   max_torque_modification: {x: 25.0, y: 50.0}    # T_max, |restoring torque| [N m]
   cop_margin: 0.01                               # desired CoPs this far inside the sole edges [m]
-  foot_torque_damping: {x: 10.0, y: 50.0}        # D, foot torque admittance: rate = torque error / D [N m s/rad]
+  foot_torque_damping: {x: 25.0, y: 75.0}        # D, foot torque admittance: rate = torque error / D [N m s/rad]
   foot_rotation_time_constant: 0.5               # T_rot, leak of the foot rotation [s]
   max_foot_rotation: {x: 0.1, y: 0.1}            # |foot rotation| about the sole's x, y [rad]
   max_foot_rotation_rate: {x: 0.5, y: 0.5}       # its rate [rad/s]
@@ -39,6 +39,9 @@ stabilizer:
   max_height_difference: 0.03                    # |left - right sole height modification| [m]
   max_height_rate: 0.1                           # its rate [m/s]
   fade_time: 0.1                                 # switching the stabilization on or off [s]
+  swing_tilt_compensation: 1.0                   # swing foot turned back by the measured tilt about the stance foot, gain [-]; 0 = off
+  swing_tilt_filter_time: 0.02                   # low-pass of the tilt [s]
+  swing_tilt_fade_time: 0.1                      # fade-out once both feet are planned down [s]
 
 # The node (lola_local_stabilizer_ik).
 time_mode: realtime         # realtime | lockstep (--lockstep): reader QoS, DESIGN.md section 4

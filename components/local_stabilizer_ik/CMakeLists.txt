@@ -7,6 +7,7 @@ add_library(lola_wbik
   src/local_stabilizer.cpp
   src/local_stabilizer_ik.cpp
   src/pattern_targets.cpp
+  src/touchdown_detector.cpp
   src/task_kinematics.cpp
   src/whole_body_ik.cpp)
 target_include_directories(lola_wbik PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -37,6 +37,8 @@ void LocalStabilizer::reset() {
     rotation_[side].setZero();
     rotation_rate_[side].setZero();
   }
+  tilt_.setZero();
+  tilt_weight_ = {0.0, 0.0};
   height_ = 0.0;
   height_rate_ = 0.0;
   fade_ramp_ = 0.0;
@@ -135,11 +137,14 @@ const LocalStabilizerState& LocalStabilizer::step(const TaskTargets& targets,
 
   // 2. Inclination error against the planned upper-body orientation.
   s.torque_modification.setZero();
-  if (sensors.inclination_valid && sensors.inclination.allFinite() &&
-      sensors.inclination_rate.allFinite()) {
+  const bool inclination_ok = sensors.inclination_valid && sensors.inclination.allFinite() &&
+                              sensors.inclination_rate.allFinite();
+  Eigen::Vector2d tilt_target = Eigen::Vector2d::Zero();
+  if (inclination_ok) {
     const Eigen::Vector3d z_planned =
         targets.upper_body_orientation.normalized() * Eigen::Vector3d::UnitZ();
     const Eigen::Vector2d error = sensors.inclination - model::inclination(z_planned);
+    tilt_target = error;
     const Eigen::Vector2d rate_error =
         sensors.inclination_rate -
         model::inclination_rate(z_planned, targets.upper_body_angular_velocity);
@@ -164,6 +169,20 @@ const LocalStabilizerState& LocalStabilizer::step(const TaskTargets& targets,
     rotation_[side] = next;
   }
 
+  // 5b. Swing foot tilt compensation: filtered tilt, and per foot its weight and pivot.
+  s.tilt_rate = (tilt_target - tilt_) / c.swing_tilt_filter_time;
+  tilt_ += tick_s_ * s.tilt_rate;
+  s.tilt = tilt_;
+  for (model::Side side : model::kSides) {
+    const model::Side other = side == model::kLeft ? model::kRight : model::kLeft;
+    if (!targets.contact[side] && targets.contact[other]) {
+      tilt_weight_[side] = 1.0;  // swinging over the other foot
+      tilt_pivot_[side] = targets.feet[other].position;
+    } else {
+      tilt_weight_[side] = std::max(0.0, tilt_weight_[side] - tick_s_ / c.swing_tilt_fade_time);
+    }
+  }
+
   // 5. Height difference from the normal force distribution (double support).
   double height_rate = -height_ / c.height_time_constant;
   if (s.force_distribution_controlled) {
@@ -185,6 +204,8 @@ const LocalStabilizerState& LocalStabilizer::step(const TaskTargets& targets,
     FootModification& foot = s.feet[side];
     foot.rotation = s.fade * rotation_[side];
     foot.rotation_rate = s.fade * rotation_rate_[side] + fade_rate * rotation_[side];
+    foot.tilt_weight = s.fade * c.swing_tilt_compensation * tilt_weight_[side];
+    foot.tilt_pivot = tilt_pivot_[side];
     foot.height = sign * s.fade * height_;
     foot.height_rate = sign * (s.fade * height_rate_ + fade_rate * height_);
   }
@@ -201,6 +222,16 @@ void LocalStabilizer::apply(TaskTargets& targets) const {
     foot.angular_velocity += R_WS * Eigen::Vector3d(m.rotation_rate.x(), m.rotation_rate.y(), 0.0);
     foot.position.z() += m.height;
     foot.linear_velocity.z() += m.height_rate;
+    if (m.tilt_weight > 0.0) {  // 5b: p <- p - w dphi x (p - pivot), dphi about W x, y
+      const Eigen::Vector3d tilt(state_.tilt.x(), state_.tilt.y(), 0.0);
+      const Eigen::Vector3d tilt_rate(state_.tilt_rate.x(), state_.tilt_rate.y(), 0.0);
+      const Eigen::Vector3d arm = foot.position - m.tilt_pivot;
+      foot.linear_velocity -=
+          m.tilt_weight * (tilt_rate.cross(arm) + tilt.cross(foot.linear_velocity));
+      foot.position -= m.tilt_weight * tilt.cross(arm);
+      foot.orientation = (rotation_exp(-m.tilt_weight * tilt) * foot.orientation).normalized();
+      foot.angular_velocity -= m.tilt_weight * tilt_rate;
+    }
   }
 }
 

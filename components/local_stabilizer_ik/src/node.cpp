@@ -32,6 +32,7 @@
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
+#include "lola/local_stabilizer_ik/touchdown_detector.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
@@ -63,11 +64,6 @@ void from_message(const lola_msgs::msg::SensorState& m, SensorInput& s) {
     s.sole_wrench_valid[f] = (m.valid() & foot_bits[f]) != 0;
     s.contact[f] = m.foot_contact()[f];
   }
-}
-
-double heading_of(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
-  return std::atan2(x.y(), x.x());
 }
 
 class LocalStabilizerIkNode {
@@ -102,6 +98,11 @@ class LocalStabilizerIkNode {
     ctx.health().watch("plan", plan_in_->counters());
     ctx.health().watch("joint_command", command_out_.counters());
     ctx.health().watch("modification", modification_out_.counters());
+  }
+
+  ~LocalStabilizerIkNode() {
+    sensors_in_.reset();  // no callback after this
+    plan_in_.reset();
   }
 
   int run() {
@@ -176,7 +177,7 @@ class LocalStabilizerIkNode {
         controller_.resynchronize(sensors_, targets_);
         synchronized_ = true;
         ++resyncs_;
-        track_touchdowns(/*reset=*/true);
+        touchdowns_detector_.reset(controller_.executed_targets());
       }
       const JointSetpoint& setpoint = controller_.step(targets_, sensors_);
       publish_command(setpoint, command_tick, tick, m.stamp_ns());
@@ -187,7 +188,17 @@ class LocalStabilizerIkNode {
     }
     have_commanded_ = true;
     last_state_tick_ = tick;
-    const bool touchdown = track_touchdowns(/*reset=*/false);
+    const bool touchdown = touchdowns_detector_.update(sample_, plan, controller_.executed_targets(), command_tick);
+    if (touchdown) {
+      const TouchdownEvent& td = touchdowns_detector_.last();
+      ++touchdowns_;
+      modification_msg_.touchdown_count(touchdowns_detector_.count());
+      modification_msg_.touchdown_step_index(td.step_index);
+      modification_msg_.touchdown_side(static_cast<uint8_t>(td.side));
+      modification_msg_.touchdown_tick(td.tick);
+      modification_msg_.touchdown_position() = {td.position.x(), td.position.y(), td.position.z()};
+      modification_msg_.touchdown_yaw(td.yaw);
+    }
     if (touchdown || command_tick >= last_modification_tick_ + modification_period_ticks_)
       publish_modification(command_tick, m.stamp_ns());
     const int64_t us = (bus::monotonic_ns() - begin_ns) / 1000;
@@ -205,38 +216,6 @@ class LocalStabilizerIkNode {
     Eigen::Map<Eigen::VectorXd>(command_msg_.velocity().data(), 24) = s.velocity;
     command_out_.publish(command_msg_);
     ++commands_published_;
-  }
-
-  /// Planned swing -> stance of a foot is a touchdown at the executed sole pose (what the
-  /// IK holds the stance foot at from now on). True at a new touchdown.
-  bool track_touchdowns(bool reset) {
-    bool touchdown = false;
-    for (int f = 0; f < 2; ++f) {
-      const bool swing = !targets_.contact[f];
-      if (reset) {
-        in_swing_[f] = swing;
-        continue;
-      }
-      if (swing) {
-        if (sample_.footstep >= 0 &&
-            sample_.footstep < static_cast<int>(plans_.active().footsteps.size()))
-          swing_step_index_[f] = plans_.active().footsteps[sample_.footstep].index;
-      } else if (in_swing_[f]) {
-        const FootTarget& foot = controller_.executed_targets().feet[f];
-        ++touchdown_count_;
-        ++touchdowns_;
-        modification_msg_.touchdown_count(touchdown_count_);
-        modification_msg_.touchdown_step_index(swing_step_index_[f]);
-        modification_msg_.touchdown_side(static_cast<uint8_t>(f));
-        modification_msg_.touchdown_tick(last_state_tick_ + 1);
-        modification_msg_.touchdown_position() = {foot.position.x(), foot.position.y(),
-                                                  foot.position.z()};
-        modification_msg_.touchdown_yaw(heading_of(foot.orientation));
-        touchdown = true;
-      }
-      in_swing_[f] = swing;
-    }
-    return touchdown;
   }
 
   void publish_modification(uint64_t command_tick, int64_t state_stamp_ns) {
@@ -302,13 +281,11 @@ class LocalStabilizerIkNode {
   lola_msgs::msg::JointCommand command_msg_{};
   lola_msgs::msg::ExecutedModification modification_msg_{};
   uint32_t sequence_ = 0;
-  uint32_t touchdown_count_ = 0;
   bool synchronized_ = false;
   bool have_commanded_ = false;
   uint64_t last_state_tick_ = 0;
   uint64_t last_modification_tick_ = 0;
-  std::array<bool, 2> in_swing_{false, false};
-  std::array<uint32_t, 2> swing_step_index_{0, 0};
+  TouchdownDetector touchdowns_detector_;
   int64_t last_sample_ns_ = 0;
   int64_t last_problem_ns_ = -(1LL << 62);
   std::array<char, 200> last_problem_{};

@@ -2,7 +2,7 @@
 
 #include "lola/bus/node.hpp"
 #include "lola/model/robot_description.hpp"
-#include "node_config.hpp"
+#include "lola/local_stabilizer_ik/node_config.hpp"
 
 namespace lola::local_stabilizer_ik {
 

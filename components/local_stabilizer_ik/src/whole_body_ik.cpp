@@ -35,7 +35,8 @@ WholeBodyIk::WholeBodyIk(const model::Robot& robot, const WholeBodyIkConfig& con
       upper_(Eigen::VectorXd::Zero(robot.model.velocity_count())),
       step_(Eigen::VectorXd::Zero(robot.model.velocity_count())),
       correction_(Eigen::VectorXd::Zero(robot.model.velocity_count())),
-      predicted_motion_(TaskVector::Zero()) {
+      predicted_motion_(TaskVector::Zero()),
+      solve_jacobian_(TaskJacobian::Zero(kTaskDimension, robot.model.velocity_count())) {
   if (!(tick_s > 0.0)) throw std::invalid_argument("WholeBodyIk: the tick must be positive");
   if (!(config.task_feedback_gain >= 0.0 && config.task_feedback_gain * tick_s <= 1.0))
     throw std::invalid_argument("WholeBodyIk: task_feedback_gain * tick must be in [0, 1], is " +
@@ -222,8 +223,15 @@ const JointSetpoint& WholeBodyIk::step(const TaskTargets& targets, double null_s
   task_space_velocity(targets);
   null_space_motion(null_space_weight);
   rate_bounds();
-  tick_report_.solver =
-      solver_.solve(kinematics_.jacobian(), rhs_, null_motion_, lower_, upper_, step_);
+  solve_jacobian_ = kinematics_.jacobian();
+  if (!config_.redundant_joints_move_com) {
+    for (model::JointIndex j : kinematics_.redundant_joints()) {
+      const int c = model::kBaseDofs + j;
+      rhs_.segment<3>(kComRow) -= solve_jacobian_.block<3, 1>(kComRow, c) * null_motion_[c];
+      solve_jacobian_.block<3, 1>(kComRow, c).setZero();
+    }
+  }
+  tick_report_.solver = solver_.solve(solve_jacobian_, rhs_, null_motion_, lower_, upper_, step_);
   integrate_with_second_order_correction();
   base_velocity_ = step_.head<6>();
   setpoint_.velocity = step_.tail(robot_.model.joint_count());

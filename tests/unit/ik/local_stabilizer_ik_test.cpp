@@ -2,6 +2,7 @@
 // posture with a jump-free blend, the local stabilizer's modification reaching the IK, and
 // switching the stabilization off.
 #include "lola/local_stabilizer_ik/local_stabilizer_ik.hpp"
+#include "lola/local_stabilizer_ik/node_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,9 +38,14 @@ SensorInput standing_sensors(const model::Robot& robot, const TaskTargets& targe
 }
 
 TEST(LocalStabilizerIk, ConfigFileLoads) {
-  LocalStabilizerIkConfig config;
+  // The file holds the node's parameters and, at its top level, the algorithm's.
+  NodeConfig config;
   config::load_file(std::string(LOLA_CONFIG_DIR) + "/local_stabilizer_ik.yaml", config);
-  EXPECT_NO_THROW(LocalStabilizerIk(testing::lola_robot(), config));
+  EXPECT_NO_THROW(LocalStabilizerIk(testing::lola_robot(), config.algorithm));
+  // Load and save are symmetric: what the file says survives a round trip.
+  NodeConfig again;
+  config::load_node(config::parse_yaml(config::to_yaml(config), "round trip"), "round trip", again);
+  EXPECT_EQ(config::to_yaml(again), config::to_yaml(config));
 }
 
 TEST(LocalStabilizerIk, RefusesAFeedbackGainBeyondDeadBeat) {

@@ -279,7 +279,11 @@ TEST(WholeBodyIk, RedundancyResolutionMovesAwayFromLimitsWithoutDisturbingTheTas
 TEST(WholeBodyIk, DampingKeepsTheStretchedKneeBounded) {
   const model::Robot& robot = lola_robot();
   const model::Model& m = robot.model;
-  WholeBodyIk ik(robot, WholeBodyIkConfig{}, kTick);
+  // The target needs 1 cm more than a straight leg (below): only with the arms helping the
+  // CoM task is it reachable at all.
+  WholeBodyIkConfig config;
+  config.redundant_joints_move_com = true;
+  WholeBodyIk ik(robot, config, kTick);
   const TaskTargets standing = targets_of(robot, ik.base_pose(), ik.q());
   const model::JointIndex knee = m.joint_index("r_knee");
   // Stepping down into a hole: the right foot goes 0.12 m down over 2 s and the CoM half as

@@ -29,6 +29,10 @@
 // solution and q_d its integral over the tick, not the other way round. J^# is the
 // selectively damped inverse (damped_least_squares.hpp), exact far from singularities.
 //
+// The CoM rows (unless redundant_joints_move_com) are solved with the redundant joints'
+// columns removed and their null-space rate's CoM velocity J_com,red z_red moved to the right
+// side: the base and legs carry the CoM, the torso keeps its posture (no sideways sway).
+//
 // Redundancy (Liegeois' automatic supervisory control): z = -grad H(q) on the redundant
 // joints (waist, arms, head: in no task chain but the CoM), projected onto the null space
 // of the tasks, with
@@ -101,6 +105,12 @@ struct WholeBodyIkConfig {
   double max_feedback_angular_velocity = 0.5;  // orientations, toe angles [rad/s]
   double joint_limit_margin = 0.02;   // m: set points stay this far inside each range [rad]
   double velocity_limit_scale = 0.9;  // set-point speeds up to this x the URDF limit [-]
+  // false: the CoM task is realized by the base and the legs alone; the redundant joints
+  // (waist, arms, head) follow their null-space posture and the legs compensate their
+  // effect on the CoM. true: they serve the CoM task too, and the torso sways sideways
+  // with every weight shift: its angular momentum makes the robot's ZMP differ from the
+  // planned (LIPM) one by centimetres (measured with tools/closed_loop).
+  bool redundant_joints_move_com = false;
   DampingConfig damping;
   NullSpaceConfig null_space;
   template <class V>
@@ -114,6 +124,8 @@ struct WholeBodyIkConfig {
     v.field("joint_limit_margin", joint_limit_margin, "[rad]", config::Range{0.0, 0.2});
     v.field("velocity_limit_scale", velocity_limit_scale, "x URDF speed limit",
             config::Range{0.05, 1.0});
+    v.field("redundant_joints_move_com", redundant_joints_move_com,
+            "waist, arms and head serve the CoM task");
     v.section("damping", damping, "damped least squares near singularities");
     v.section("null_space", null_space, "redundancy resolution (Liegeois)");
   }
@@ -210,6 +222,7 @@ class WholeBodyIk {
   Eigen::VectorXd step_;         // v, or dq in solve()
   Eigen::VectorXd correction_;   // second-order correction of the set point (6 + n)
   TaskVector predicted_motion_;  // tick J v
+  TaskJacobian solve_jacobian_;  // J with the redundant joints' CoM columns removed (config)
   TaskTargets start_values_;     // x(q) at the start of the step
   IkTickReport tick_report_;
 };

@@ -1,0 +1,319 @@
+// lola_closed_loop: the walking controllers and the simulated robot in one process, one
+// thread, without the bus: planner -> plan (through the WalkingPlan message translators and
+// PlanFollower, as on the bus) -> local_stabilizer_ik -> RobotSimulation -> SensorConverter
+// (the hal's) -> local_stabilizer_ik, tick by tick, with the same config files as the
+// process graph. It is the graph's control loop with its latencies removed (every command
+// answers the sample of the tick before, as in lockstep), for tuning the controllers in
+// seconds and as a fast deterministic regression check; `deploy/compose run` remains the
+// system (processes, bus, health, faults).
+//
+//   lola_closed_loop --scenario config/scenarios/step_in_place.yaml [--out log.csv]
+//
+// Prints one JSON object of metrics; the CSV has one row per tick (truth, plan, executed,
+// local stabilizer). Exit code 0 iff the scenario's success criteria hold, 4 if not.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "lola/bus/command_line.hpp"
+#include "lola/config/config.hpp"
+#include "lola/hal/sensor_conversion.hpp"
+#include "lola/local_stabilizer_ik/node_config.hpp"
+#include "lola/local_stabilizer_ik/pattern_targets.hpp"
+#include "lola/local_stabilizer_ik/touchdown_detector.hpp"
+#include "lola/model/robot_description.hpp"
+#include "lola/pattern/message_translators.hpp"
+#include "lola/pattern/plan_follower.hpp"
+#include "lola/planner/planner.hpp"
+#include "lola/planner/robot_stance.hpp"
+#include "lola/sim/robot_simulation.hpp"
+#include "scenario_config.hpp"
+
+namespace {
+
+using namespace lola;
+
+struct Files {
+  std::string scenario;
+  std::string out;
+  std::string urdf = LOLA_SOURCE_DIR "/config/robot/lola.urdf";
+  std::string robot = LOLA_SOURCE_DIR "/config/robot/lola.yaml";
+  std::string sim = LOLA_SOURCE_DIR "/config/lola_sim.yaml";
+  std::string hal = LOLA_SOURCE_DIR "/config/hal.yaml";
+  std::string planner = LOLA_SOURCE_DIR "/config/planner.yaml";
+  std::string lsik = LOLA_SOURCE_DIR "/config/local_stabilizer_ik.yaml";
+};
+
+/// A section of a node's YAML file, loaded into `config` with the file's checks.
+template <class T>
+void load_section(const std::string& file, const char* section, T& config) {
+  const YAML::Node root = config::read_yaml_file(file);
+  if (!root[section]) throw config::ConfigError(file, 0, section, "section missing");
+  config::load_node(root[section], file, config);
+}
+
+planner::Command gait_command(const scenario::ScenarioConfig& s) {
+  planner::Command c;
+  c.sequence = 1;
+  const std::string& m = s.gait.mode;
+  if (m == "stand") c.mode = planner::Command::Mode::kStand;
+  if (m == "step_in_place") c.mode = planner::Command::Mode::kStepInPlace;
+  if (m == "walk") {
+    c.mode = planner::Command::Mode::kWalk;
+    c.velocity = {s.gait.velocity[0], s.gait.velocity[1], s.gait.velocity[2]};
+  }
+  if (m == "footsteps") {
+    c.mode = planner::Command::Mode::kFootsteps;
+    for (const auto& f : s.gait.footsteps) {
+      planner::FootstepRequest r;
+      r.side = f.side == "left" ? pattern::Foot::kLeft : pattern::Foot::kRight;
+      r.target = {{f.position[0], f.position[1], f.yaw}, f.position[2]};
+      c.footsteps.push_back(r);
+    }
+  }
+  return c;
+}
+
+void to_device_sample(const sim::SensorReadings& r, uint64_t tick, hal::DeviceSample& s) {
+  s.tick = tick;
+  s.stamp_ns = static_cast<int64_t>(tick) * 1000000;
+  s.joint_position = r.joint_position;
+  s.joint_velocity = r.joint_velocity;
+  s.joint_torque = r.joint_torque;
+  s.imu_orientation_wxyz = {r.imu_orientation.w(), r.imu_orientation.x(), r.imu_orientation.y(),
+                            r.imu_orientation.z()};
+  s.imu_angular_velocity = r.imu_angular_velocity;
+  s.imu_linear_acceleration = r.imu_linear_acceleration;
+  for (int f = 0; f < 2; ++f) {
+    s.fts[f].force = r.foot_wrench[f].force;
+    s.fts[f].torque = r.foot_wrench[f].torque;
+  }
+}
+
+void to_sensor_input(const hal::SensorSample& s, local_stabilizer_ik::SensorInput& in) {
+  in.joint_position = s.joint_position;
+  in.inclination = s.inclination;
+  in.inclination_rate = s.inclination_rate;
+  in.inclination_valid = true;
+  for (int f = 0; f < 2; ++f) {
+    in.sole_wrench[f].force = s.sole_wrench[f].force;
+    in.sole_wrench[f].torque = s.sole_wrench[f].torque;
+    in.sole_wrench_valid[f] = true;
+    in.contact[f] = s.contact[f];
+  }
+}
+
+int run(const Files& files) {
+  scenario::ScenarioConfig scenario;
+  config::load_file(files.scenario, scenario);
+  const model::Robot robot = model::load_robot(files.urdf, files.robot);
+
+  sim::SimulationConfig sim_config;
+  load_section(files.sim, "physics", sim_config);
+  sim_config.seed = scenario.seed;
+  sim_config.terrain.type = scenario.terrain.kind;
+  sim_config.terrain.step_distance = scenario.terrain.step_distance_m;
+  sim_config.terrain.step_height = scenario.terrain.step_height_m;
+  sim_config.terrain.soft_begin = scenario.terrain.soft_begin_m;
+  sim_config.terrain.soft_end = scenario.terrain.soft_end_m;
+  sim_config.terrain.soft_stiffness_scale = scenario.terrain.soft_stiffness_scale;
+  hal::SensorCheckConfig sensor_config;
+  load_section(files.hal, "sensors", sensor_config);
+  planner::PlannerConfig planner_config;
+  load_section(files.planner, "planner", planner_config);
+  const YAML::Node planner_root = config::read_yaml_file(files.planner);
+  const double lead_s = planner_root["replan_lead_s"] ? planner_root["replan_lead_s"].as<double>() : 0.25;
+  planner_config.timing.step_time_s = scenario.gait.step_time_s;
+  local_stabilizer_ik::NodeConfig lsik_config;
+  config::load_file(files.lsik, lsik_config);
+
+  sim::RobotSimulation sim(robot, sim_config);
+  hal::SensorConverter converter(robot, sensor_config);
+  planner::Planner planner(planner_config, planner::nominal_stance(robot));
+  local_stabilizer_ik::LocalStabilizerIk controller(robot, lsik_config.algorithm);
+  pattern::PlanFollower plans;
+  local_stabilizer_ik::TouchdownDetector touchdowns;
+  lola_msgs::msg::WalkingPlan message;
+  const auto publish = [&] {
+    pattern::to_message(planner.pattern(), message);
+    if (plans.offer(message) == pattern::PlanFollower::Offer::kRefused)
+      throw std::runtime_error("plan refused: " + plans.problem());
+  };
+
+  const uint64_t lead = static_cast<uint64_t>(std::llround(lead_s / pattern::kTickPeriodS));
+  const uint64_t end = static_cast<uint64_t>(std::llround(scenario.duration_s / pattern::kTickPeriodS));
+  for (const auto& p : scenario.pushes) {
+    sim::Push push;
+    push.link = p.link;
+    push.point = {p.offset_m[0], p.offset_m[1], p.offset_m[2]};
+    push.force = {p.force_N[0], p.force_N[1], p.force_N[2]};
+    push.start_tick = static_cast<uint64_t>(std::llround(p.start_s / pattern::kTickPeriodS));
+    push.duration_ticks = static_cast<uint64_t>(std::llround(p.duration_s / pattern::kTickPeriodS));
+    sim.add_push(push);
+  }
+  planner.start(0);
+  publish();
+  const planner::Command command = gait_command(scenario);
+  const planner::PlanOutcome answered = planner.command(command, lead);
+  if (answered.result == planner::PlanOutcome::Result::kRejected)
+    throw std::runtime_error("the planner rejected the gait: " + answered.reason);
+  if (answered.result == planner::PlanOutcome::Result::kNewPlan) publish();
+
+  std::ofstream csv;
+  if (!files.out.empty()) {
+    csv.open(files.out);
+    if (!csv) throw std::runtime_error("cannot write " + files.out);
+    csv << "tick,phi_x,phi_y,true_phi_x,true_phi_y,com_x,com_y,com_z,plan_com_x,plan_com_y,"
+           "exec_com_x,exec_com_y,left_x,left_y,left_z,right_x,right_y,right_z,plan_left_z,"
+           "plan_right_z,fz_l,fz_r,tau_l_x,tau_l_y,tau_r_x,tau_r_y,dT_x,dT_y,cop_d_x,cop_d_y,"
+           "rot_l_x,rot_l_y,rot_r_x,rot_r_y,height,fallen,zmp_x,zmp_y,cop_x,cop_y\n";
+  }
+  hal::DeviceSample device;
+  hal::SensorSample sensors;
+  local_stabilizer_ik::SensorInput input;
+  pattern::PatternSample sample;
+  local_stabilizer_ik::TaskTargets targets;
+  double max_abs[2] = {0, 0}, sum_sq[2] = {0, 0};
+  std::optional<double> fall_time;
+  uint64_t reanchors = 0, rejected = 0;
+  char line[1024];
+  for (uint64_t k = 0; k < end; ++k) {
+    to_device_sample(sim.readings(), k, device);
+    // A rejected sample is not forwarded (as the hal): the controller answers the last good one.
+    if (converter.convert(device, sensors)) {
+      to_sensor_input(sensors, input);
+    } else {
+      ++rejected;
+      if (rejected == 1) std::fprintf(stderr, "tick %llu: the hal rejects the sample: %s\n",
+                                      static_cast<unsigned long long>(k), converter.reason());
+    }
+    while (planner.next_extension() && *planner.next_extension() <= static_cast<planner::Tick>(k + lead)) {
+      if (planner.replan(*planner.next_extension()).result != planner::PlanOutcome::Result::kNewPlan) break;
+      publish();
+    }
+    plans.advance(k + 1);
+    const pattern::WalkingPattern& plan = plans.active();
+    plan.evaluate(plan.time_of(k + 1), sample);
+    local_stabilizer_ik::to_task_targets(sample, targets);
+    if (k == 0) {
+      controller.resynchronize(input, targets);
+      touchdowns.reset(controller.executed_targets());
+    }
+    const local_stabilizer_ik::JointSetpoint& setpoint = controller.step(targets, input);
+    if (touchdowns.update(sample, plan, controller.executed_targets(), k + 1)) {
+      const local_stabilizer_ik::TouchdownEvent& td = touchdowns.last();
+      planner::Touchdown t;
+      t.step_index = td.step_index;
+      t.side = td.side == 0 ? pattern::Foot::kLeft : pattern::Foot::kRight;
+      t.pose = {td.position.x(), td.position.y(), td.yaw};
+      if (planner.touchdown(t, td.tick + lead).result == planner::PlanOutcome::Result::kNewPlan) {
+        ++reanchors;
+        publish();
+      }
+    }
+    sim.set_targets(sim::DriveMode::kPosition, setpoint.position, setpoint.velocity);
+    sim.step();
+    const sim::TruthState& truth = sim.truth();
+    for (int a = 0; a < 2; ++a) {
+      max_abs[a] = std::max(max_abs[a], std::abs(truth.inclination[a]));
+      sum_sq[a] += truth.inclination[a] * truth.inclination[a];
+    }
+    if (truth.fallen && !fall_time) fall_time = static_cast<double>(k + 1) * pattern::kTickPeriodS;
+    if (csv.is_open()) {
+      const auto& st = controller.stabilizer().state();
+      const auto& ex = controller.executed_targets();
+      // Measured centre of pressure of both feet (world, the soles level): each foot's CoP
+      // (x, y) = (-tau_y, tau_x) / f_z about its sole centre, weighted by f_z.
+      Eigen::Vector2d cop = Eigen::Vector2d::Zero();
+      double fz = 0.0;
+      for (int f = 0; f < 2; ++f) {
+        const double n = input.sole_wrench[f].force.z();
+        if (n < 20.0) continue;
+        const Eigen::Vector2d local(-input.sole_wrench[f].torque.y() / n, input.sole_wrench[f].torque.x() / n);
+        const Eigen::Vector2d world = ex.feet[f].orientation.toRotationMatrix().topLeftCorner<2, 2>() * local +
+                                      ex.feet[f].position.head<2>();
+        cop += n * world;
+        fz += n;
+      }
+      if (fz > 0.0) cop /= fz;
+      std::snprintf(line, sizeof line,
+                    "%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
+                    "%.5f,%.5f,%.5f,%.5f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,"
+                    "%.4f,%.4f,%.5f,%d,%.5f,%.5f,%.5f,%.5f\n",
+                    static_cast<unsigned long long>(k + 1), input.inclination.x(), input.inclination.y(),
+                    truth.inclination.x(), truth.inclination.y(), truth.com.x(), truth.com.y(),
+                    truth.com.z(), sample.com_position.x(), sample.com_position.y(), ex.com_position.x(),
+                    ex.com_position.y(), truth.sole_position[0].x(),
+                    truth.sole_position[0].y(), truth.sole_position[0].z(),
+                    truth.sole_position[1].x(), truth.sole_position[1].y(),
+                    truth.sole_position[1].z(), sample.feet[0].position.z(),
+                    sample.feet[1].position.z(), input.sole_wrench[0].force.z(),
+                    input.sole_wrench[1].force.z(), input.sole_wrench[0].torque.x(),
+                    input.sole_wrench[0].torque.y(), input.sole_wrench[1].torque.x(),
+                    input.sole_wrench[1].torque.y(), st.torque_modification.x(),
+                    st.torque_modification.y(), st.desired_cop.x(), st.desired_cop.y(),
+                    st.feet[0].rotation.x(), st.feet[0].rotation.y(), st.feet[1].rotation.x(),
+                    st.feet[1].rotation.y(), st.feet[0].height - st.feet[1].height,
+                    truth.fallen ? 1 : 0, st.ideal_zmp.x(), st.ideal_zmp.y(), cop.x(), cop.y());
+      csv << line;
+    }
+    if (fall_time && static_cast<double>(k) * pattern::kTickPeriodS > *fall_time + 0.5) break;
+  }
+  const sim::TruthState& truth = sim.truth();
+  const double ticks = static_cast<double>(truth.tick);
+  const double deg = 180.0 / M_PI;
+  const bool fell = fall_time.has_value();
+  const double max_deg = std::max(max_abs[0], max_abs[1]) * deg;
+  const bool ok = !(scenario.success.no_fall && fell) && max_deg < scenario.success.max_inclination_deg;
+  std::printf(
+      "{\"fell\": %s, \"fall_time_s\": %s, \"max_abs_inclination_deg\": {\"x\": %.4f, \"y\": %.4f}, "
+      "\"rms_inclination_deg\": {\"x\": %.4f, \"y\": %.4f}, \"com_xy\": [%.4f, %.4f], "
+      "\"touchdowns\": %u, \"reanchors\": %llu, \"ticks\": %llu, \"success\": %s}\n",
+      fell ? "true" : "false", fell ? std::to_string(*fall_time).c_str() : "null",
+      max_abs[0] * deg, max_abs[1] * deg, std::sqrt(sum_sq[0] / ticks) * deg,
+      std::sqrt(sum_sq[1] / ticks) * deg, truth.com.x(), truth.com.y(), touchdowns.count(),
+      static_cast<unsigned long long>(reanchors), static_cast<unsigned long long>(truth.tick),
+      ok ? "true" : "false");
+  return ok ? 0 : 4;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Files files;
+  lola::bus::CommandLine cli("lola_closed_loop",
+                             "The controllers and the simulated robot in one process, without the bus.");
+  cli.add("--scenario", "FILE", "scenario (config/scenarios/*.yaml)", &files.scenario);
+  cli.add("--out", "FILE", "per-tick CSV", &files.out);
+  cli.add("--sim-config", "FILE", "simulator config (physics section)", &files.sim);
+  cli.add("--hal-config", "FILE", "hal config (sensors section)", &files.hal);
+  cli.add("--planner-config", "FILE", "planner config (planner section)", &files.planner);
+  cli.add("--lsik-config", "FILE", "local_stabilizer_ik config", &files.lsik);
+  cli.add("--robot", "FILE", "robot description YAML", &files.robot);
+  cli.add("--urdf", "FILE", "robot URDF", &files.urdf);
+  std::string error;
+  switch (cli.parse(argc, argv, error)) {
+    case lola::bus::CommandLine::Status::kHelp:
+      std::printf("%s", cli.usage().c_str());
+      return 0;
+    case lola::bus::CommandLine::Status::kUsageError:
+      std::fprintf(stderr, "lola_closed_loop: %s\n%s", error.c_str(), cli.usage().c_str());
+      return 2;
+    case lola::bus::CommandLine::Status::kOk:
+      break;
+  }
+  cli.apply();
+  if (files.scenario.empty()) {
+    std::fprintf(stderr, "lola_closed_loop: --scenario FILE is required\n");
+    return 2;
+  }
+  try {
+    return run(files);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lola_closed_loop: %s\n", e.what());
+    return 1;
+  }
+}
