@@ -39,9 +39,10 @@ stabilizer:
   max_height_difference: 0.03                    # |left - right sole height modification| [m]
   max_height_rate: 0.1                           # its rate [m/s]
   fade_time: 0.1                                 # switching the stabilization on or off [s]
-  swing_tilt_compensation: 1.0                   # swing foot turned back by the measured tilt about the stance foot, gain [-]; 0 = off
-  swing_tilt_filter_time: 0.02                   # low-pass of the tilt [s]
-  swing_tilt_fade_time: 0.1                      # fade-out once both feet are planned down [s]
+  placement_feedback: true                       # swing foot driven to its target as measured (joints + inclination)
+  placement_time_constant: 0.03                  # T_p of that correction [s]
+  max_placement_correction: 0.05                 # |correction| per axis [m]
+  placement_fade_time: 0.5                       # its fade-out once both feet are planned down [s]
 
 # The node (lola_local_stabilizer_ik).
 time_mode: realtime         # realtime | lockstep (--lockstep): reader QoS, DESIGN.md section 4

@@ -1,5 +1,5 @@
 add_executable(lola_scenario src/main.cpp)
-target_link_libraries(lola_scenario PRIVATE lola_bus)
+target_link_libraries(lola_scenario PRIVATE lola_bus lola_pattern)
 target_link_libraries(lola_scenario PRIVATE Eigen3::Eigen)
 target_compile_definitions(lola_scenario PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lola_target_warnings(lola_scenario)

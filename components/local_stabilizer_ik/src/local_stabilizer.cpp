@@ -23,7 +23,11 @@ Eigen::Vector2d clamp_symmetric(const Eigen::Vector2d& value, const Eigen::Vecto
 
 LocalStabilizer::LocalStabilizer(const model::Robot& robot, const LocalStabilizerConfig& config,
                                  double tick_s)
-    : config_(config), tick_s_(tick_s), total_mass_(robot.model.total_mass()) {
+    : config_(config),
+      tick_s_(tick_s),
+      total_mass_(robot.model.total_mass()),
+      data_(robot.model),
+      robot_(robot) {
   if (!(tick_s > 0.0)) throw std::invalid_argument("LocalStabilizer: the tick must be positive");
   const model::SoleGeometry& sole = robot.description.sole;
   sole_half_extent_ =
@@ -37,8 +41,10 @@ void LocalStabilizer::reset() {
     rotation_[side].setZero();
     rotation_rate_[side].setZero();
   }
-  tilt_.setZero();
-  tilt_weight_ = {0.0, 0.0};
+  for (model::Side side : model::kSides) {
+    placement_[side].setZero();
+    placement_rate_[side].setZero();
+  }
   height_ = 0.0;
   height_rate_ = 0.0;
   fade_ramp_ = 0.0;
@@ -139,12 +145,10 @@ const LocalStabilizerState& LocalStabilizer::step(const TaskTargets& targets,
   s.torque_modification.setZero();
   const bool inclination_ok = sensors.inclination_valid && sensors.inclination.allFinite() &&
                               sensors.inclination_rate.allFinite();
-  Eigen::Vector2d tilt_target = Eigen::Vector2d::Zero();
   if (inclination_ok) {
     const Eigen::Vector3d z_planned =
         targets.upper_body_orientation.normalized() * Eigen::Vector3d::UnitZ();
     const Eigen::Vector2d error = sensors.inclination - model::inclination(z_planned);
-    tilt_target = error;
     const Eigen::Vector2d rate_error =
         sensors.inclination_rate -
         model::inclination_rate(z_planned, targets.upper_body_angular_velocity);
@@ -169,18 +173,41 @@ const LocalStabilizerState& LocalStabilizer::step(const TaskTargets& targets,
     rotation_[side] = next;
   }
 
-  // 5b. Swing foot tilt compensation: filtered tilt, and per foot its weight and pivot.
-  s.tilt_rate = (tilt_target - tilt_) / c.swing_tilt_filter_time;
-  tilt_ += tick_s_ * s.tilt_rate;
-  s.tilt = tilt_;
+  // 5b. Swing foot placement feedback.
+  s.swing_relative.setZero();
   for (model::Side side : model::kSides) {
     const model::Side other = side == model::kLeft ? model::kRight : model::kLeft;
-    if (!targets.contact[side] && targets.contact[other]) {
-      tilt_weight_[side] = 1.0;  // swinging over the other foot
-      tilt_pivot_[side] = targets.feet[other].position;
+    Eigen::Vector3d rate = Eigen::Vector3d::Zero();
+    const bool swinging = !targets.contact[side] && targets.contact[other];
+    if (swinging && c.placement_feedback && inclination_ok &&
+        sensors.joint_position.size() == robot_.model.joint_count() &&
+        sensors.joint_position.allFinite()) {
+      // The measured upper body: the plan's heading, tilted by the measured inclination
+      // (rotation about W y by phi_y, then W x by phi_x: the definition of
+      // lola/model/inclination.hpp to first order, exact for a single axis).
+      const Eigen::Vector3d x_planned =
+          targets.upper_body_orientation.normalized() * Eigen::Vector3d::UnitX();
+      const double yaw = std::atan2(x_planned.y(), x_planned.x());
+      Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+      base.linear() = (Eigen::AngleAxisd(sensors.inclination.x(), Eigen::Vector3d::UnitX()) *
+                       Eigen::AngleAxisd(sensors.inclination.y(), Eigen::Vector3d::UnitY()) *
+                       Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
+                          .toRotationMatrix();
+      model::forward_kinematics(robot_.model, data_, base, sensors.joint_position);
+      s.swing_relative =
+          data_.frame_poses[robot_.description.sole_frames[side]].translation() -
+          data_.frame_poses[robot_.description.sole_frames[other]].translation();
+      const Eigen::Vector3d wanted =
+          targets.feet[side].position - targets.feet[other].position;
+      rate = (wanted - s.swing_relative) / c.placement_time_constant;
     } else {
-      tilt_weight_[side] = std::max(0.0, tilt_weight_[side] - tick_s_ / c.swing_tilt_fade_time);
+      rate = -placement_[side] / c.placement_fade_time;  // fades out (about 3 fade times)
     }
+    const Eigen::Vector3d next = (placement_[side] + tick_s_ * rate)
+                                     .cwiseMax(-c.max_placement_correction)
+                                     .cwiseMin(c.max_placement_correction);
+    placement_rate_[side] = (next - placement_[side]) / tick_s_;
+    placement_[side] = next;
   }
 
   // 5. Height difference from the normal force distribution (double support).
@@ -204,8 +231,8 @@ const LocalStabilizerState& LocalStabilizer::step(const TaskTargets& targets,
     FootModification& foot = s.feet[side];
     foot.rotation = s.fade * rotation_[side];
     foot.rotation_rate = s.fade * rotation_rate_[side] + fade_rate * rotation_[side];
-    foot.tilt_weight = s.fade * c.swing_tilt_compensation * tilt_weight_[side];
-    foot.tilt_pivot = tilt_pivot_[side];
+    foot.placement = s.fade * placement_[side];
+    foot.placement_rate = s.fade * placement_rate_[side] + fade_rate * placement_[side];
     foot.height = sign * s.fade * height_;
     foot.height_rate = sign * (s.fade * height_rate_ + fade_rate * height_);
   }
@@ -222,16 +249,8 @@ void LocalStabilizer::apply(TaskTargets& targets) const {
     foot.angular_velocity += R_WS * Eigen::Vector3d(m.rotation_rate.x(), m.rotation_rate.y(), 0.0);
     foot.position.z() += m.height;
     foot.linear_velocity.z() += m.height_rate;
-    if (m.tilt_weight > 0.0) {  // 5b: p <- p - w dphi x (p - pivot), dphi about W x, y
-      const Eigen::Vector3d tilt(state_.tilt.x(), state_.tilt.y(), 0.0);
-      const Eigen::Vector3d tilt_rate(state_.tilt_rate.x(), state_.tilt_rate.y(), 0.0);
-      const Eigen::Vector3d arm = foot.position - m.tilt_pivot;
-      foot.linear_velocity -=
-          m.tilt_weight * (tilt_rate.cross(arm) + tilt.cross(foot.linear_velocity));
-      foot.position -= m.tilt_weight * tilt.cross(arm);
-      foot.orientation = (rotation_exp(-m.tilt_weight * tilt) * foot.orientation).normalized();
-      foot.angular_velocity -= m.tilt_weight * tilt_rate;
-    }
+    foot.position += m.placement;
+    foot.linear_velocity += m.placement_rate;
   }
 }
 

@@ -72,6 +72,7 @@ class LocalStabilizerIkNode {
       : ctx_(ctx),
         config_(config),
         controller_(robot, config.algorithm),
+        touchdowns_detector_(robot),
         resync_gap_ticks_(static_cast<uint64_t>(std::llround(config.resync_gap_s / config.algorithm.tick_s))),
         modification_period_ticks_(static_cast<uint64_t>(
             std::max(1LL, std::llround(config.modification_period_s / config.algorithm.tick_s)))),
@@ -177,7 +178,7 @@ class LocalStabilizerIkNode {
         controller_.resynchronize(sensors_, targets_);
         synchronized_ = true;
         ++resyncs_;
-        touchdowns_detector_.reset(controller_.executed_targets());
+        touchdowns_detector_.reset(targets_);
       }
       const JointSetpoint& setpoint = controller_.step(targets_, sensors_);
       publish_command(setpoint, command_tick, tick, m.stamp_ns());
@@ -188,7 +189,8 @@ class LocalStabilizerIkNode {
     }
     have_commanded_ = true;
     last_state_tick_ = tick;
-    const bool touchdown = touchdowns_detector_.update(sample_, plan, controller_.executed_targets(), command_tick);
+    const bool touchdown = touchdowns_detector_.update(sample_, plan, controller_.executed_targets(),
+                                                          sensors_.joint_position, command_tick);
     if (touchdown) {
       const TouchdownEvent& td = touchdowns_detector_.last();
       ++touchdowns_;
@@ -262,6 +264,7 @@ class LocalStabilizerIkNode {
   const NodeConfig& config_;
   std::mutex mutex_;  // guards everything below (two receive callbacks and the health loop)
   LocalStabilizerIk controller_;
+  TouchdownDetector touchdowns_detector_;
   const uint64_t resync_gap_ticks_;
   const uint64_t modification_period_ticks_;
   pattern::PlanFollower plans_;
@@ -285,7 +288,6 @@ class LocalStabilizerIkNode {
   bool have_commanded_ = false;
   uint64_t last_state_tick_ = 0;
   uint64_t last_modification_tick_ = 0;
-  TouchdownDetector touchdowns_detector_;
   int64_t last_sample_ns_ = 0;
   int64_t last_problem_ns_ = -(1LL << 62);
   std::array<char, 200> last_problem_{};

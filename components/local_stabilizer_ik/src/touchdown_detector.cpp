@@ -3,15 +3,27 @@
 #include <cmath>
 
 namespace lola::local_stabilizer_ik {
+namespace {
 
-void TouchdownDetector::reset(const TaskTargets& executed) {
-  for (int f = 0; f < 2; ++f)
-    in_swing_[f] = !executed.contact[f];
+double heading(const Eigen::Matrix3d& rotation) {
+  return std::atan2(rotation(1, 0), rotation(0, 0));
+}
+
+}  // namespace
+
+TouchdownDetector::TouchdownDetector(const model::Robot& robot) : robot_(robot), data_(robot.model) {}
+
+void TouchdownDetector::reset(const TaskTargets& targets) {
+  for (int f = 0; f < 2; ++f) {
+    in_swing_[f] = !targets.contact[f];
+    ground_position_[f] = targets.feet[f].position.head<2>();
+    ground_yaw_[f] = heading(targets.feet[f].orientation.toRotationMatrix());
+  }
 }
 
 bool TouchdownDetector::update(const pattern::PatternSample& sample,
                                const pattern::WalkingPattern& plan, const TaskTargets& executed,
-                               uint64_t tick) {
+                               const Eigen::VectorXd& measured_q, uint64_t tick) {
   bool touchdown = false;
   for (int f = 0; f < 2; ++f) {
     const bool swing = !executed.contact[f];
@@ -19,13 +31,29 @@ bool TouchdownDetector::update(const pattern::PatternSample& sample,
       if (sample.footstep >= 0 && sample.footstep < static_cast<int>(plan.footsteps.size()))
         swing_step_[f] = plan.footsteps[sample.footstep].index;
     } else if (in_swing_[f]) {
-      const FootTarget& foot = executed.feet[f];
-      const Eigen::Vector3d x = foot.orientation * Eigen::Vector3d::UnitX();
+      // The sole relative to the other (stance) sole, from the measured posture.
+      const int other = 1 - f;
+      model::forward_kinematics(robot_.model, data_, Eigen::Isometry3d::Identity(), measured_q);
+      const Eigen::Isometry3d& X_s = data_.frame_poses[robot_.description.sole_frames[other]];
+      const Eigen::Isometry3d& X_n = data_.frame_poses[robot_.description.sole_frames[f]];
+      const Eigen::Isometry3d relative = X_s.inverse(Eigen::Isometry) * X_n;
+      // Levelled: the stance sole's heading alone carries it into the plane.
+      const double stance_yaw = ground_yaw_[other];
+      const Eigen::Vector3d d_s = relative.translation();
+      // The relative offset in the stance sole's levelled frame: its own tilt removed.
+      const Eigen::Matrix3d R_s = X_s.rotation();
+      const Eigen::Vector3d d_level =
+          Eigen::AngleAxisd(-heading(R_s), Eigen::Vector3d::UnitZ()) * (R_s * d_s);
+      const Eigen::Vector2d offset =
+          Eigen::Rotation2Dd(stance_yaw) * d_level.head<2>();
+      ground_position_[f] = ground_position_[other] + offset;
+      ground_yaw_[f] = stance_yaw + (heading(X_n.rotation()) - heading(R_s));
       last_.side = f;
       last_.step_index = swing_step_[f];
       last_.tick = tick;
-      last_.position = foot.position;
-      last_.yaw = std::atan2(x.y(), x.x());
+      last_.position = Eigen::Vector3d(ground_position_[f].x(), ground_position_[f].y(),
+                                       executed.feet[f].position.z());
+      last_.yaw = ground_yaw_[f];
       ++count_;
       touchdown = true;
     }

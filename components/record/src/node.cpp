@@ -107,8 +107,7 @@ class RecordNode {
         ctx.participant(), bus::topics::kStabilizer,
         [this](const StabilizerOutput& m) { on_stabilizer(m); });
     sensors_in_ = std::make_unique<bus::CallbackReader<SensorStatePubSubType>>(
-        ctx.participant(), bus::topics::kSensors,
-        [this](const SensorState& m) { on_sensors(m); });
+        ctx.participant(), bus::topics::kSensors, [this](const SensorState& m) { on_sensors(m); });
     truth_in_ = std::make_unique<bus::CallbackReader<GroundTruthPubSubType>>(
         ctx.participant(), bus::topics::kTruth, [this](const GroundTruth& m) { on_truth(m); });
     ctx.health().watch("truth", truth_in_->counters());
@@ -230,8 +229,7 @@ class RecordNode {
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::ExecutedModificationPubSubType>>
       modification_in_;
-  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType>>
-      stabilizer_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType>> stabilizer_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>> sensors_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::GroundTruthPubSubType>> truth_in_;
 };

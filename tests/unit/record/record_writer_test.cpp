@@ -1,5 +1,7 @@
 // RecordWriter: the header once, the documented column order, one row from known samples,
 // numbers that read back exactly, byte-identical output for identical input.
+#include "lola/record/record_writer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "lola/record/record_writer.hpp"
 
 namespace {
 
@@ -82,6 +82,7 @@ TEST(RecordWriter, WritesTheHeaderOnceInTheDocumentedOrder) {
   const auto lines = lines_of(out.str());
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], RecordWriter::header());
+  // clang-format off
   const std::vector<std::string> expected = {
       "tick", "time_s", "sensors_tick", "plan_revision", "modification_tick", "stabilizer_tick",
       "stabilizer_apply_tick", "incl_true_x", "incl_true_y", "incl_meas_x", "incl_meas_y",
@@ -98,6 +99,7 @@ TEST(RecordWriter, WritesTheHeaderOnceInTheDocumentedOrder) {
       "com_offset_y", "swing_offset_x", "swing_offset_y", "swing_offset_z", "touchdown_count",
       "touchdown_x", "touchdown_y", "touchdown_z", "stabilizer_mode", "step_offset_x",
       "step_offset_y", "foot_rotation_x", "foot_rotation_y", "foot_height"};
+  // clang-format on
   EXPECT_EQ(RecordWriter::column_names(), expected);
   EXPECT_EQ(split(lines[0]), expected);
   for (std::size_t i = 1; i < lines.size(); ++i)

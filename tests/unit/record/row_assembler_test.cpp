@@ -1,10 +1,10 @@
 // RowAssembler: one row per truth tick in tick order, each input the newest with tick <= the
 // row's tick, the wait for the row's own sensors (bounded), redeliveries and resets.
+#include "lola/record/row_assembler.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vector>
-
-#include "lola/record/row_assembler.hpp"
 
 namespace {
 

@@ -12,6 +12,7 @@
 // Prints one JSON object of metrics; the CSV has one row per tick (truth, plan, executed,
 // local stabilizer). Exit code 0 iff the scenario's success criteria hold, 4 if not.
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -30,7 +31,9 @@
 #include "lola/planner/planner.hpp"
 #include "lola/planner/robot_stance.hpp"
 #include "lola/sim/robot_simulation.hpp"
+#include "planned_touchdowns.hpp"
 #include "scenario_config.hpp"
+#include "scenario_metrics.hpp"
 
 namespace {
 
@@ -55,18 +58,20 @@ void load_section(const std::string& file, const char* section, T& config) {
   config::load_node(root[section], file, config);
 }
 
+planner::Command::Mode gait_mode(const std::string& m) {
+  if (m == "step_in_place") return planner::Command::Mode::kStepInPlace;
+  if (m == "walk") return planner::Command::Mode::kWalk;
+  if (m == "footsteps") return planner::Command::Mode::kFootsteps;
+  return planner::Command::Mode::kStand;
+}
+
 planner::Command gait_command(const scenario::ScenarioConfig& s) {
   planner::Command c;
   c.sequence = 1;
   const std::string& m = s.gait.mode;
-  if (m == "stand") c.mode = planner::Command::Mode::kStand;
-  if (m == "step_in_place") c.mode = planner::Command::Mode::kStepInPlace;
-  if (m == "walk") {
-    c.mode = planner::Command::Mode::kWalk;
-    c.velocity = {s.gait.velocity[0], s.gait.velocity[1], s.gait.velocity[2]};
-  }
+  c.mode = gait_mode(m);
+  if (m == "walk") c.velocity = {s.gait.velocity[0], s.gait.velocity[1], s.gait.velocity[2]};
   if (m == "footsteps") {
-    c.mode = planner::Command::Mode::kFootsteps;
     for (const auto& f : s.gait.footsteps) {
       planner::FootstepRequest r;
       r.side = f.side == "left" ? pattern::Foot::kLeft : pattern::Foot::kRight;
@@ -135,7 +140,7 @@ int run(const Files& files) {
   planner::Planner planner(planner_config, planner::nominal_stance(robot));
   local_stabilizer_ik::LocalStabilizerIk controller(robot, lsik_config.algorithm);
   pattern::PlanFollower plans;
-  local_stabilizer_ik::TouchdownDetector touchdowns;
+  local_stabilizer_ik::TouchdownDetector touchdowns(robot);
   lola_msgs::msg::WalkingPlan message;
   const auto publish = [&] {
     pattern::to_message(planner.pattern(), message);
@@ -169,14 +174,16 @@ int run(const Files& files) {
     csv << "tick,phi_x,phi_y,true_phi_x,true_phi_y,com_x,com_y,com_z,plan_com_x,plan_com_y,"
            "exec_com_x,exec_com_y,left_x,left_y,left_z,right_x,right_y,right_z,plan_left_z,"
            "plan_right_z,fz_l,fz_r,tau_l_x,tau_l_y,tau_r_x,tau_r_y,dT_x,dT_y,cop_d_x,cop_d_y,"
-           "rot_l_x,rot_l_y,rot_r_x,rot_r_y,height,fallen,zmp_x,zmp_y,cop_x,cop_y\n";
+           "rot_l_x,rot_l_y,rot_r_x,rot_r_y,height,fallen,zmp_x,zmp_y,cop_x,cop_y,place_l_x,place_l_y,place_l_z,place_r_x,place_r_y,place_r_z\n";
   }
   hal::DeviceSample device;
   hal::SensorSample sensors;
   local_stabilizer_ik::SensorInput input;
   pattern::PatternSample sample;
   local_stabilizer_ik::TaskTargets targets;
-  double max_abs[2] = {0, 0}, sum_sq[2] = {0, 0};
+  scenario::ScenarioMetrics metrics(scenario, pattern::kTickPeriodS);
+  scenario::PlannedTouchdowns planned_touchdowns;
+  std::size_t next_change = 0;
   std::optional<double> fall_time;
   uint64_t reanchors = 0, rejected = 0;
   char line[1024];
@@ -200,11 +207,16 @@ int run(const Files& files) {
     local_stabilizer_ik::to_task_targets(sample, targets);
     if (k == 0) {
       controller.resynchronize(input, targets);
-      touchdowns.reset(controller.executed_targets());
+      touchdowns.reset(targets);
     }
     const local_stabilizer_ik::JointSetpoint& setpoint = controller.step(targets, input);
-    if (touchdowns.update(sample, plan, controller.executed_targets(), k + 1)) {
+    if (touchdowns.update(sample, plan, controller.executed_targets(), input.joint_position, k + 1)) {
       const local_stabilizer_ik::TouchdownEvent& td = touchdowns.last();
+      if (std::getenv("LOLA_CL_DEBUG"))
+        std::fprintf(stderr, "touchdown %u side %d at %llu: odometry (%.4f, %.4f, %.4f rad), executed (%.4f, %.4f), truth (%.4f, %.4f)\n",
+                     td.step_index, td.side, static_cast<unsigned long long>(td.tick), td.position.x(), td.position.y(), td.yaw,
+                     controller.executed_targets().feet[td.side].position.x(), controller.executed_targets().feet[td.side].position.y(),
+                     sim.truth().sole_position[td.side].x(), sim.truth().sole_position[td.side].y());
       planner::Touchdown t;
       t.step_index = td.step_index;
       t.side = td.side == 0 ? pattern::Foot::kLeft : pattern::Foot::kRight;
@@ -217,9 +229,30 @@ int run(const Files& files) {
     sim.set_targets(sim::DriveMode::kPosition, setpoint.position, setpoint.velocity);
     sim.step();
     const sim::TruthState& truth = sim.truth();
-    for (int a = 0; a < 2; ++a) {
-      max_abs[a] = std::max(max_abs[a], std::abs(truth.inclination[a]));
-      sum_sq[a] += truth.inclination[a] * truth.inclination[a];
+    scenario::TruthSample ts;
+    ts.tick = truth.tick;
+    ts.inclination = truth.inclination;
+    ts.com = truth.com;
+    const Eigen::Vector3d heading = truth.base_pose.rotation().col(0);
+    ts.base_yaw = std::atan2(heading.y(), heading.x());
+    ts.fallen = truth.fallen;
+    metrics.add(ts);
+    planned_touchdowns.at_tick(plan, truth.tick, [&](const pattern::Footstep& step) {
+      const int f = pattern::foot_index(step.side);
+      metrics.add_touchdown((truth.sole_position[f].head<2>() - step.position.head<2>()).norm());
+    });
+    while (next_change < scenario.gait.changes.size() &&
+           truth.tick >= static_cast<uint64_t>(std::llround(scenario.gait.changes[next_change].at_s / pattern::kTickPeriodS))) {
+      const auto& g = scenario.gait.changes[next_change];
+      planner::Command c;
+      c.sequence = static_cast<uint32_t>(next_change + 2);
+      c.mode = gait_mode(g.mode);
+      if (g.mode == "walk") c.velocity = {g.velocity[0], g.velocity[1], g.velocity[2]};
+      const planner::PlanOutcome o = planner.command(c, static_cast<planner::Tick>(truth.tick + lead));
+      if (o.result == planner::PlanOutcome::Result::kRejected)
+        std::fprintf(stderr, "gait change %zu rejected: %s\n", next_change, o.reason.c_str());
+      if (o.result == planner::PlanOutcome::Result::kNewPlan) publish();
+      ++next_change;
     }
     if (truth.fallen && !fall_time) fall_time = static_cast<double>(k + 1) * pattern::kTickPeriodS;
     if (csv.is_open()) {
@@ -242,7 +275,7 @@ int run(const Files& files) {
       std::snprintf(line, sizeof line,
                     "%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                     "%.5f,%.5f,%.5f,%.5f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,"
-                    "%.4f,%.4f,%.5f,%d,%.5f,%.5f,%.5f,%.5f\n",
+                    "%.4f,%.4f,%.5f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
                     static_cast<unsigned long long>(k + 1), input.inclination.x(), input.inclination.y(),
                     truth.inclination.x(), truth.inclination.y(), truth.com.x(), truth.com.y(),
                     truth.com.z(), sample.com_position.x(), sample.com_position.y(), ex.com_position.x(),
@@ -257,26 +290,22 @@ int run(const Files& files) {
                     st.torque_modification.y(), st.desired_cop.x(), st.desired_cop.y(),
                     st.feet[0].rotation.x(), st.feet[0].rotation.y(), st.feet[1].rotation.x(),
                     st.feet[1].rotation.y(), st.feet[0].height - st.feet[1].height,
-                    truth.fallen ? 1 : 0, st.ideal_zmp.x(), st.ideal_zmp.y(), cop.x(), cop.y());
+                    truth.fallen ? 1 : 0, st.ideal_zmp.x(), st.ideal_zmp.y(), cop.x(), cop.y(),
+                    st.feet[0].placement.x(), st.feet[0].placement.y(), st.feet[0].placement.z(),
+                    st.feet[1].placement.x(), st.feet[1].placement.y(), st.feet[1].placement.z());
       csv << line;
     }
     if (fall_time && static_cast<double>(k) * pattern::kTickPeriodS > *fall_time + 0.5) break;
   }
-  const sim::TruthState& truth = sim.truth();
-  const double ticks = static_cast<double>(truth.tick);
-  const double deg = 180.0 / M_PI;
-  const bool fell = fall_time.has_value();
-  const double max_deg = std::max(max_abs[0], max_abs[1]) * deg;
-  const bool ok = !(scenario.success.no_fall && fell) && max_deg < scenario.success.max_inclination_deg;
-  std::printf(
-      "{\"fell\": %s, \"fall_time_s\": %s, \"max_abs_inclination_deg\": {\"x\": %.4f, \"y\": %.4f}, "
-      "\"rms_inclination_deg\": {\"x\": %.4f, \"y\": %.4f}, \"com_xy\": [%.4f, %.4f], "
-      "\"touchdowns\": %u, \"reanchors\": %llu, \"ticks\": %llu, \"success\": %s}\n",
-      fell ? "true" : "false", fell ? std::to_string(*fall_time).c_str() : "null",
-      max_abs[0] * deg, max_abs[1] * deg, std::sqrt(sum_sq[0] / ticks) * deg,
-      std::sqrt(sum_sq[1] / ticks) * deg, truth.com.x(), truth.com.y(), touchdowns.count(),
-      static_cast<unsigned long long>(reanchors), static_cast<unsigned long long>(truth.tick),
-      ok ? "true" : "false");
+  scenario::TimingMetrics no_timing;  // in-process: there is no bus latency to report
+  std::string json = metrics.to_json(no_timing, 0);
+  // The tool's own figures, next to the scenario's.
+  json.insert(json.find("  \"success\""), "  \"touchdowns_executed\": " + std::to_string(touchdowns.count()) +
+                                              ",\n  \"reanchors\": " + std::to_string(reanchors) +
+                                              ",\n  \"samples_rejected\": " + std::to_string(rejected) + ",\n");
+  std::printf("%s", json.c_str());
+  const bool ok = metrics.failure().empty();
+  if (!ok) std::fprintf(stderr, "scenario FAILED: %s\n", metrics.failure().c_str());
   return ok ? 0 : 4;
 }
 

@@ -27,7 +27,10 @@
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
 #include "lola_msgs/msg/PushCommandPubSubTypes.h"
 #include "lola_msgs/msg/SimControlPubSubTypes.h"
+#include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/UserCommandPubSubTypes.h"
+#include "lola_msgs/msg/WalkingPlanPubSubTypes.h"
+#include "planned_touchdowns.hpp"
 #include "scenario_config.hpp"
 #include "scenario_metrics.hpp"
 
@@ -122,6 +125,11 @@ class ScenarioPlayer {
         control_(ctx.participant(), lola::bus::topics::kSimControl),
         push_(ctx.participant(), lola::bus::topics::kPush),
         truth_(ctx.participant(), lola::bus::topics::kTruth, ctx.shutdown()),
+        plans_in_(ctx.participant(), lola::bus::topics::kPlan,
+                  [this](const lola_msgs::msg::WalkingPlan& m) {
+                    std::lock_guard<std::mutex> lock(plans_mutex_);
+                    plans_.offer(m);
+                  }),
         state_(ctx.participant(), lola::bus::topics::kDeviceState,
                [this](const lola_msgs::msg::DeviceState& m) {
                  latency_.state(m.tick());
@@ -222,6 +230,21 @@ class ScenarioPlayer {
     s.base_yaw = std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
     s.fallen = m.fallen();
     metrics_.add(s);
+    {
+      std::lock_guard<std::mutex> lock(plans_mutex_);
+      plans_.advance(m.tick());
+      if (plans_.has_plan())
+        touchdowns_.at_tick(plans_.active(), m.tick(), [&](const lola::pattern::Footstep& step) {
+          const int f = lola::pattern::foot_index(step.side);
+          const Eigen::Vector2d actual(m.foot_position()[3 * f], m.foot_position()[3 * f + 1]);
+          metrics_.add_touchdown((actual - step.position.head<2>()).norm());
+        });
+    }
+    while (next_change_ < s_.gait.changes.size() &&
+           m.tick() >= t0 + static_cast<uint64_t>(std::llround(s_.gait.changes[next_change_].at_s / kTickS))) {
+      publish_change(s_.gait.changes[next_change_], static_cast<uint32_t>(next_change_ + 2), m.tick());
+      ++next_change_;
+    }
     char row[512];
     std::snprintf(row, sizeof row,
                   "%.3f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.2f,%.2f,%.2f,%.2f,%.2f,%d\n",
@@ -253,6 +276,18 @@ class ScenarioPlayer {
     lola::log::info("user/command: ", s_.gait.mode, " at tick ", t0);
   }
 
+  /// A later command of the scenario, stamped with the tick it is due at (the planner
+  /// answers it from that tick + its lead, whenever within the lead it arrives).
+  void publish_change(const lola::scenario::GaitChangeConfig& g, uint32_t sequence, uint64_t tick) {
+    lola_msgs::msg::UserCommand c{};
+    c.tick(tick);
+    c.sequence_number(sequence);
+    c.mode(gait_mode(g.mode));
+    for (int i = 0; i < 3 && i < static_cast<int>(g.velocity.size()); ++i) c.velocity()[i] = g.velocity[i];
+    user_.publish(c);
+    lola::log::info("user/command: ", g.mode, " at tick ", tick);
+  }
+
   void publish_pushes(uint64_t t0) {
     for (std::size_t i = 0; i < s_.pushes.size(); ++i) {
       const auto& p = s_.pushes[i];
@@ -281,6 +316,12 @@ class ScenarioPlayer {
   lola::bus::Writer<lola_msgs::msg::SimControlPubSubType> control_;
   lola::bus::Writer<lola_msgs::msg::PushCommandPubSubType> push_;
   lola::bus::Reader<lola_msgs::msg::GroundTruthPubSubType> truth_;
+  // The plan being followed, for the foot placement metric (filled on the receive thread).
+  std::mutex plans_mutex_;
+  lola::pattern::PlanFollower plans_;
+  lola::scenario::PlannedTouchdowns touchdowns_;
+  std::size_t next_change_ = 0;  // gait.changes[next_change_] is published next
+  lola::bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType> plans_in_;
   lola::bus::CallbackReader<lola_msgs::msg::DeviceStatePubSubType> state_;
   lola::bus::CallbackReader<lola_msgs::msg::JointCommandPubSubType> command_;
 };
@@ -320,6 +361,17 @@ int main(int argc, char** argv) {
   if (scenario.gait.velocity.size() != 3) {
     lola::log::error(scenario_file, ": gait.velocity needs 3 values [vx, vy, yaw_rate]");
     return 1;
+  }
+  for (std::size_t i = 0; i < scenario.gait.changes.size(); ++i) {
+    const auto& c = scenario.gait.changes[i];
+    if (c.velocity.size() != 3) {
+      lola::log::error(scenario_file, ": gait.changes[", i, "].velocity needs 3 values [vx, vy, yaw_rate]");
+      return 1;
+    }
+    if (i > 0 && c.at_s < scenario.gait.changes[i - 1].at_s) {
+      lola::log::error(scenario_file, ": gait.changes[", i, "].at_s is before the change above it");
+      return 1;
+    }
   }
   if (check) {
     if (!sim_config_out.empty()) {

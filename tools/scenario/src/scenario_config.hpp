@@ -22,17 +22,32 @@ struct FootstepConfig {
   }
 };
 
+/// A later user command: from `at_s` on the robot is asked to do this instead.
+struct GaitChangeConfig {
+  double at_s = 0.0;                       // from the scenario start [s]
+  std::string mode = "stand";              // stand | step_in_place | walk
+  std::vector<double> velocity{0, 0, 0};   // walk: [vx m/s, vy m/s, yaw rate rad/s]
+  template <class V>
+  void visit(V& v) {
+    v.required("at_s", at_s, "[s]", config::Range{0.0, 3600.0});
+    v.choice("mode", mode, {"stand", "step_in_place", "walk"}, "what the user commands then");
+    v.field("velocity", velocity, "[vx, vy, yaw_rate]", config::Range{-2.0, 2.0});
+  }
+};
+
 struct GaitConfig {
   std::string mode = "stand";              // stand | step_in_place | walk | footsteps
   double step_time_s = 0.8;                // [s]
   std::vector<double> velocity{0, 0, 0};   // walk: [vx m/s, vy m/s, yaw rate rad/s]
   std::vector<FootstepConfig> footsteps;   // footsteps mode
+  std::vector<GaitChangeConfig> changes;   // later commands, in time order
   template <class V>
   void visit(V& v) {
     v.choice("mode", mode, {"stand", "step_in_place", "walk", "footsteps"}, "what the user commands");
     v.field("step_time_s", step_time_s, "[s]", config::Range{0.3, 3.0});
     v.field("velocity", velocity, "[vx, vy, yaw_rate]", config::Range{-2.0, 2.0});
     v.list("footsteps", footsteps);
+    v.list("changes", changes);
   }
 };
 
@@ -85,11 +100,19 @@ struct SuccessConfig {
   bool no_fall = true;                      // the robot must not fall
   double max_inclination_deg = 90.0;        // |true inclination| about x and y stays below [deg]
   double min_distance_m = 0.0;              // CoM travels at least this far in the plane [m]
+  double final_yaw_deg = 0.0;               // the upper body's heading at the end [deg] ...
+  double final_yaw_tolerance_deg = 180.0;   // ... within this (180: not checked) [deg]
+  // Each planned touchdown: |actual - planned sole centre| in the plane below this [m].
+  double max_foot_placement_error_m = 1.0;
   template <class V>
   void visit(V& v) {
     v.field("no_fall", no_fall);
     v.field("max_inclination_deg", max_inclination_deg, "[deg]", config::Range{0.1, 180.0});
     v.field("min_distance_m", min_distance_m, "[m]", config::Range{0.0, 1000.0});
+    v.field("final_yaw_deg", final_yaw_deg, "[deg]", config::Range{-3600.0, 3600.0});
+    v.field("final_yaw_tolerance_deg", final_yaw_tolerance_deg, "[deg]", config::Range{0.0, 180.0});
+    v.field("max_foot_placement_error_m", max_foot_placement_error_m, "[m]",
+            config::Range{0.0, 10.0});
   }
 };
 

@@ -52,6 +52,19 @@ class ScenarioMetrics {
     if (s.fallen && !fall_tick_) fall_tick_ = s.tick;
   }
 
+  /// A planned touchdown: the sole centre's distance in the plane from the planned one [m].
+  void add_touchdown(double placement_error_m) {
+    ++touchdowns_;
+    max_placement_error_m_ = std::max(max_placement_error_m_, placement_error_m);
+    sum_placement_error_m_ += placement_error_m;
+  }
+  double max_foot_placement_error_m() const { return max_placement_error_m_; }
+  /// Final heading minus the scenario's target, wrapped to (-180, 180] [deg].
+  double final_yaw_error_deg() const {
+    const double e = std::remainder(last_.base_yaw * 180.0 / M_PI - scenario_.success.final_yaw_deg, 360.0);
+    return e;
+  }
+
   bool fell() const { return fall_tick_.has_value(); }
   double elapsed_s() const { return first_ ? static_cast<double>(last_.tick - first_->tick) * tick_s_ : 0.0; }
   double distance_m() const { return first_ ? (last_.com - first_->com).head<2>().norm() : 0.0; }
@@ -68,6 +81,12 @@ class ScenarioMetrics {
                " deg > " + number(c.max_inclination_deg) + " deg";
     if (distance_m() < c.min_distance_m)
       return "travelled " + number(distance_m()) + " m < " + number(c.min_distance_m) + " m";
+    if (std::abs(final_yaw_error_deg()) > c.final_yaw_tolerance_deg)
+      return "final heading " + number(last_.base_yaw * 180.0 / M_PI) + " deg, " + number(final_yaw_error_deg()) +
+             " deg from " + number(c.final_yaw_deg) + " deg";
+    if (max_placement_error_m_ > c.max_foot_placement_error_m)
+      return "foot placement error " + number(max_placement_error_m_) + " m > " + number(c.max_foot_placement_error_m) +
+             " m";
     return "";
   }
 
@@ -85,6 +104,9 @@ class ScenarioMetrics {
     j += "  \"rms_inclination_deg\": {\"x\": " + number(rms(0)) + ", \"y\": " + number(rms(1)) + "},\n";
     j += "  \"distance_m\": " + number(distance_m()) + ",\n";
     j += "  \"final_yaw_deg\": " + number(last_.base_yaw * 180.0 / M_PI) + ",\n";
+    j += "  \"foot_placement_error_m\": {\"max\": " + number(max_placement_error_m_) + ", \"mean\": " +
+         number(touchdowns_ ? sum_placement_error_m_ / static_cast<double>(touchdowns_) : 0.0) +
+         ", \"touchdowns\": " + std::to_string(touchdowns_) + "},\n";
     j += "  \"duration_s\": " + number(elapsed_s()) + ",\n";
     j += "  \"ticks\": " + std::to_string(ticks_) + ",\n";
     j += "  \"samples_missed\": " + std::to_string(samples_missed_) + ",\n";
@@ -127,6 +149,9 @@ class ScenarioMetrics {
   std::optional<uint64_t> fall_tick_;
   double max_inclination_deg_[2] = {0, 0};
   double sum_sq_inclination_deg_[2] = {0, 0};
+  uint64_t touchdowns_ = 0;
+  double max_placement_error_m_ = 0.0;
+  double sum_placement_error_m_ = 0.0;
 };
 
 }  // namespace lola::scenario

@@ -37,14 +37,17 @@
 //      dh/dt = sat((dF_m - dF_d) / D_z - h / T_z, hratemax), |h| <= h_max,
 //    dF = F_l - F_r (normal forces): an overloaded left foot is raised. The feet are moved by
 //    +h/2 and -h/2 along W z. Outside double support h only leaks.
-// 5b. Swing foot tilt compensation: the IK's world is the plan's, but the real robot is
-//    tilted against it by the inclination error dphi (sole compliance, the foot rotations
-//    of step 4, joint deflections), about the stance foot. The swing foot would land early
-//    or late by dphi x (its distance from the stance foot) - at 0.5 deg over 0.18 m, 1.6 mm,
-//    enough to miss the whole double support. So its target is turned back about the stance
-//    sole centre, p <- p - w dphi x (p - p_stance) (first order), dphi low-pass filtered;
-//    w = 1 while a foot swings and fades to 0 over swing_tilt_fade_time once both feet are
-//    planned down (the force distribution of step 5 then sets the feet's heights).
+// 5b. Swing foot placement feedback: the IK's world is the plan's, but the real robot is
+//    tilted against it (sole compliance, the foot rotations of step 4) and its drives
+//    deflect under load, so the swing foot would land centimetres away from where the IK
+//    puts it, early or late - enough to miss the whole double support. The real swing sole
+//    relative to the stance sole follows from the measured joint angles and the measured
+//    inclination (the IMU's tilt, the plan's heading):
+//      r_real = p_swing(q_m, R_m) - p_stance(q_m, R_m)
+//    and the swing target carries a correction c that drives the real foot to the target:
+//      dc/dt = (p_target - p_stance_target - r_real) / T_p,   |c| <= c_max,
+//    while a foot swings over the other; once both are planned down c fades out with the
+//    time constant placement_fade_time (slowly: the foot carries load by then).
 // 6. Fade: the output is s (delta, h) with s rising or falling smoothly (C1 smoothstep) over
 //    the fade time when local stabilization is switched on or off; the integrators keep
 //    running, so switching is continuous.
@@ -56,6 +59,7 @@
 
 #include "lola/config/config.hpp"
 #include "lola/local_stabilizer_ik/task_targets.hpp"
+#include "lola/model/kinematics.hpp"
 #include "lola/model/robot_description.hpp"
 
 namespace lola::local_stabilizer_ik {
@@ -94,10 +98,11 @@ struct LocalStabilizerConfig {
   double max_height_difference = 0.03;      // h_max [m]
   double max_height_rate = 0.1;             // [m/s]
   double fade_time = 0.1;                   // switching on/off [s]
-  // Swing foot tilt compensation (step 5b).
-  double swing_tilt_compensation = 1.0;  // gain [-], 0 = off
-  double swing_tilt_filter_time = 0.02;  // low-pass of dphi [s]
-  double swing_tilt_fade_time = 0.1;     // fade-out once both feet are planned down [s]
+  // Swing foot placement feedback (step 5b).
+  bool placement_feedback = true;
+  double placement_time_constant = 0.03;  // T_p [s]
+  double max_placement_correction = 0.05;  // c_max, per axis [m]
+  double placement_fade_time = 0.1;        // fade-out once both feet are planned down [s]
   template <class V>
   void visit(V& v) {
     v.section("inclination_stiffness", inclination_stiffness, "K_p [N m/rad]");
@@ -115,10 +120,11 @@ struct LocalStabilizerConfig {
     v.field("max_height_difference", max_height_difference, "h_max [m]", config::Range{0.0, 0.1});
     v.field("max_height_rate", max_height_rate, "[m/s]", config::Range{0.0, 1.0});
     v.field("fade_time", fade_time, "[s]", config::Range{0.0, 10.0});
-    v.field("swing_tilt_compensation", swing_tilt_compensation, "gain [-]",
-            config::Range{0.0, 2.0});
-    v.field("swing_tilt_filter_time", swing_tilt_filter_time, "[s]", config::Range{0.001, 1.0});
-    v.field("swing_tilt_fade_time", swing_tilt_fade_time, "[s]", config::Range{0.001, 2.0});
+    v.field("placement_feedback", placement_feedback, "swing foot placement feedback on");
+    v.field("placement_time_constant", placement_time_constant, "T_p [s]",
+            config::Range{0.002, 10.0});
+    v.field("max_placement_correction", max_placement_correction, "[m]", config::Range{0.0, 0.2});
+    v.field("placement_fade_time", placement_fade_time, "[s]", config::Range{0.001, 2.0});
   }
 };
 
@@ -127,9 +133,8 @@ struct FootModification {
   Eigen::Vector2d rotation = Eigen::Vector2d::Zero();       // s delta, about sole x, y [rad]
   Eigen::Vector2d rotation_rate = Eigen::Vector2d::Zero();  // d/dt [rad/s]
   double height = 0.0;       // along W z [m] (+h/2 left, -h/2 right, faded)
-  // Swing foot tilt compensation (step 5b): weight w, and the pivot (stance sole centre).
-  double tilt_weight = 0.0;
-  Eigen::Vector3d tilt_pivot = Eigen::Vector3d::Zero();
+  Eigen::Vector3d placement = Eigen::Vector3d::Zero();       // s c (step 5b), W [m]
+  Eigen::Vector3d placement_rate = Eigen::Vector3d::Zero();  // [m/s]
   double height_rate = 0.0;  // [m/s]
 };
 
@@ -144,8 +149,8 @@ struct LocalStabilizerState {
                                                 Eigen::Vector2d::Zero()};  // sole axes [N m]
   std::array<bool, 2> torque_controlled{false, false};  // the foot's admittance was driven
   bool force_distribution_controlled = false;           // dh/dt was driven (double support)
-  Eigen::Vector2d tilt = Eigen::Vector2d::Zero();       // filtered dphi of step 5b [rad]
-  Eigen::Vector2d tilt_rate = Eigen::Vector2d::Zero();  // its rate [rad/s]
+  // Step 5b: the real swing sole relative to the stance sole, W axes [m] (zero if none).
+  Eigen::Vector3d swing_relative = Eigen::Vector3d::Zero();
   double fade = 0.0;                                    // s in [0, 1]
 };
 
@@ -178,9 +183,10 @@ class LocalStabilizer {
   Eigen::Vector2d sole_half_extent_;  // half length (x) and half width (y) less the margin [m]
   std::array<Eigen::Vector2d, 2> rotation_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   std::array<Eigen::Vector2d, 2> rotation_rate_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-  Eigen::Vector2d tilt_ = Eigen::Vector2d::Zero();  // filtered dphi [rad]
-  std::array<double, 2> tilt_weight_{0.0, 0.0};     // w per foot (step 5b)
-  std::array<Eigen::Vector3d, 2> tilt_pivot_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  model::Data data_;  // step 5b's kinematics of the measured posture
+  const model::Robot& robot_;
+  std::array<Eigen::Vector3d, 2> placement_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 2> placement_rate_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double height_ = 0.0;       // h [m]
   double height_rate_ = 0.0;  // [m/s]
   double fade_ramp_ = 0.0;    // linear ramp in [0, 1]; s = smoothstep(ramp)

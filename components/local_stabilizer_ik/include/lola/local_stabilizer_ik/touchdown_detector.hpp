@@ -1,14 +1,19 @@
 // Touchdowns of the executed pattern, for control/modification (DESIGN.md section 5): a foot
-// whose planned contact goes from swing to stance has touched down, at the pose the
-// controller executes for it from then on (w_mod with the local stabilizer's modification:
-// where the IK holds the stance foot). The planner re-anchors the following steps at it.
-// No allocation.
+// whose planned contact goes from swing to stance has touched down. Where: leg odometry. The
+// foot it stepped from stands where it landed (its reported pose, or the executed one for the
+// first step), and the measured joint angles give the new sole's pose relative to it (the
+// kinematics from sole to sole, so tilt, drive deflections and early or late landings are in
+// it, but not a slipping foot). The planner re-anchors the following steps at that pose when
+// it differs from the plan, so the plan follows the feet instead of the feet drifting from a
+// plan that believes them elsewhere. No allocation.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 
 #include "lola/local_stabilizer_ik/task_targets.hpp"
+#include "lola/model/kinematics.hpp"
+#include "lola/model/robot_description.hpp"
 #include "lola/pattern/walking_pattern.hpp"
 
 namespace lola::local_stabilizer_ik {
@@ -17,23 +22,34 @@ struct TouchdownEvent {
   int side = 0;              // lola::model::Side (kLeft = 0, kRight = 1)
   uint32_t step_index = 0;   // Footstep.index of the step that landed
   uint64_t tick = 0;         // device tick of the first set point in stance
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // executed sole centre, world [m]
-  double yaw = 0.0;          // executed sole heading [rad]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // sole centre, world [m]
+  double yaw = 0.0;          // sole heading [rad]
 };
 
 class TouchdownDetector {
  public:
-  /// Takes the current contact state as it is (no touchdown for a foot already down).
-  void reset(const TaskTargets& executed);
+  /// Keeps a reference to `robot`. Allocates its kinematics workspace.
+  explicit TouchdownDetector(const model::Robot& robot);
+
+  /// Takes the current contact state as it is (no touchdown for a foot already down); the
+  /// feet stand where `targets` (the pattern at the resync) has them.
+  void reset(const TaskTargets& targets);
   /// One tick: `sample` and `plan` the pattern evaluated for `tick`, `executed` what the
-  /// controller executes at it. True if a foot touched down at this tick (last() then).
+  /// controller executes at it, `measured_q` the measured joint angles. True if a foot
+  /// touched down at this tick (last() then).
   bool update(const pattern::PatternSample& sample, const pattern::WalkingPattern& plan,
-              const TaskTargets& executed, uint64_t tick);
+              const TaskTargets& executed, const Eigen::VectorXd& measured_q, uint64_t tick);
   const TouchdownEvent& last() const { return last_; }
   uint32_t count() const { return count_; }  // touchdowns since construction
 
  private:
+  const model::Robot& robot_;
+  model::Data data_;
   bool in_swing_[2] = {false, false};
+  // Where each foot stands on the ground: its last touchdown (or the executed pose at reset):
+  // sole centre in the plane [m] and heading [rad].
+  Eigen::Vector2d ground_position_[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  double ground_yaw_[2] = {0.0, 0.0};
   uint32_t swing_step_[2] = {0, 0};
   TouchdownEvent last_;
   uint32_t count_ = 0;

@@ -19,13 +19,13 @@ using Vec3 = std::array<double, 3>;
 /// rt/lola/sim/truth (GroundTruth): the row clock. World frame.
 struct TruthPart {
   uint64_t tick = 0;
-  int64_t stamp_ns = 0;            // sim time [ns]
-  Vec2 inclination{};              // [about x, about y] [rad]
-  Vec2 inclination_rate{};         // [rad/s]
-  Vec3 com_position{};             // [m]
+  int64_t stamp_ns = 0;                 // sim time [ns]
+  Vec2 inclination{};                   // [about x, about y] [rad]
+  Vec2 inclination_rate{};              // [rad/s]
+  Vec3 com_position{};                  // [m]
   std::array<Vec3, 2> sole_position{};  // sole centres [left, right] [m]
   std::array<Vec3, 2> contact_force{};  // ground contact force per foot [left, right] [N]
-  Vec3 push_force{};               // external push acting now [N]
+  Vec3 push_force{};                    // external push acting now [N]
   bool fallen = false;
 };
 
@@ -42,10 +42,10 @@ struct SensorPart {
 
 /// w_id at the row's tick, from rt/lola/plan. World frame.
 struct PlanPart {
-  int64_t revision = kNoSample;          // WalkingPlan.revision evaluated; kNoSample: no plan
-  Vec3 com_position{};                   // [m]
-  std::array<Vec3, 2> sole_position{};   // [left, right] [m]
-  std::array<bool, 2> stance{};          // planned contact [left, right]
+  int64_t revision = kNoSample;         // WalkingPlan.revision evaluated; kNoSample: no plan
+  Vec3 com_position{};                  // [m]
+  std::array<Vec3, 2> sole_position{};  // [left, right] [m]
+  std::array<bool, 2> stance{};         // planned contact [left, right]
 };
 
 /// rt/lola/control/modification (ExecutedModification), joined on its tick.
