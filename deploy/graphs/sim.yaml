@@ -1,24 +1,25 @@
 # The simulation graph that `deploy/compose run --scenario F` plays a scenario on:
 # simulator -> hal -> local_stabilizer_ik -> hal -> simulator, the planner feeding the plan,
-# and lola_scenario, which publishes the scenario's commands and pushes, measures it and ends
-# the graph. (observer and mpc_stabilizer join it with the issue "Predictive stabilization".)
+# lola_record, which writes the per-tick record.csv of the main signals, and lola_scenario,
+# which publishes the scenario's commands and pushes, measures it and ends the graph. (observer and mpc_stabilizer join it with the issue "Predictive stabilization".)
 name: sim
 description: "simulator, hal, planner, local_stabilizer_ik and the scenario player"
 vars:                                    # paths relative to the repository root (the components' cwd)
   mode: --lockstep                       # or --realtime
+  rt_priority: "0"                       # SCHED_FIFO priority of the 1 kHz loop (compose run --realtime: 20)
   sim_config: config/lola_sim.yaml     # compose run: the scenario's (seed, terrain, start_paused)
   scenario: config/scenarios/stand.yaml
   out: runs/sim-graph                    # compose run puts its own output directory here
 components:
   sim:
     executable: lola_sim
-    args: [--config, "${sim_config}", "${mode}"]
+    args: [--config, "${sim_config}", "${mode}", "--rt-priority=${rt_priority}"]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: never}
     required: true
   hal:
     executable: lola_hal
-    args: [--config, "${root}/config/hal.yaml", "${mode}"]
+    args: [--config, "${root}/config/hal.yaml", "${mode}", "--rt-priority=${rt_priority}"]
     depends_on: [sim]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
@@ -32,15 +33,22 @@ components:
     required: true
   lsik:
     executable: lola_local_stabilizer_ik
-    args: [--config, "${root}/config/local_stabilizer_ik.yaml", "${mode}"]
+    args: [--config, "${root}/config/local_stabilizer_ik.yaml", "${mode}", "--rt-priority=${rt_priority}"]
     depends_on: [planner]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
     required: true
+  record:
+    executable: lola_record
+    args: [--out, "${out}"]
+    depends_on: [sim]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: never}
+    required: false
   scenario:
     executable: lola_scenario
     args: [--scenario, "${scenario}", --out, "${out}", --sim-paused]
-    depends_on: [lsik]
+    depends_on: [lsik, record]
     ready: {line: READY, timeout_s: 60}
     restart: {policy: never}
     required: true

@@ -5,7 +5,8 @@
      the run's simulator config (config/lola_sim.yaml with the scenario's seed and terrain).
   2. deploy/graphs/sim.yaml runs with that config, in lockstep unless --realtime; its
      `scenario` component (lola_scenario) plays and measures it and ends the graph.
-  3. tools/plot_scenario.py plots the per-tick log; the exit code is 0 iff the scenario's
+  3. tools/plot_scenario.py plots the per-tick log, tools/plot_record.py the recorder's
+     record.csv against the plan; the exit code is 0 iff the scenario's
      success criteria hold.
 """
 
@@ -37,15 +38,22 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         return 1
     mode = "--realtime" if args.realtime else "--lockstep"
     loaded = graph.load(os.path.join(root, "deploy", "graphs", "sim.yaml"),
-                        {"scenario": played, "out": out, "sim_config": sim_config, "mode": mode})
+                        {"scenario": played, "out": out, "sim_config": sim_config, "mode": mode,
+                         # realtime: the device loop, hal and controller at SCHED_FIFO (a
+                         # warning, not an error, where the rights are missing)
+                         "rt_priority": "20" if args.realtime else "0"})
     print(f"[run] scenario {name} ({'realtime' if args.realtime else 'lockstep'}), results in {_display(out)}",
           flush=True)
     outcome, run_dir = supervisor.run_graph(loaded, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
     plot = _plot(root, out)
+    record_plots = _plot_record(root, out)
     print()
     print(f"[run] metrics: {_display(os.path.join(out, 'metrics.json'))}")
     if plot:
         print(f"[run] plot:    {_display(plot)}")
+    if record_plots:
+        print(f"[run] record:  {_display(os.path.join(out, 'record.csv'))}; plots vs plan: "
+              + ", ".join(os.path.basename(p) for p in record_plots))
     print(f"[run] logs:    {_display(run_dir)}")
     if outcome.exit_code != 0:
         print(f"[run] FAILED: {outcome.reason}")
@@ -105,6 +113,19 @@ def _plot(root, out):
         print(f"[run] no plot: {(done.stderr or done.stdout).strip()}")
         return None
     return png
+
+
+def _plot_record(root, out):
+    """The recorder's plots (inclination, CoM, feet vs plan, forces), if it recorded."""
+    if not os.path.exists(os.path.join(out, "record.csv")):
+        return []
+    done = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "plot_record.py"), out],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        print(f"[run] no record plots: {(done.stderr or done.stdout).strip()}")
+        return []
+    names = ["inclination.png", "com.png", "feet.png", "forces.png"]
+    return [os.path.join(out, n) for n in names if os.path.exists(os.path.join(out, n))]
 
 
 def _display(path):

@@ -1,11 +1,14 @@
 #include "lola/bus/node.hpp"
 
+#include <sched.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <iostream>
@@ -212,6 +215,9 @@ NodeMain::NodeMain(std::string name, std::string summary)
            &options_.qos_file);
   cli_.add("--log-level", "LEVEL", "error, warn, info or debug (default info)",
            &options_.log_level);
+  cli_.add("--rt-priority", "N",
+           "SCHED_FIFO priority 1-99 for the realtime loop (default 0: normal scheduling)",
+           &options_.rt_priority);
 }
 
 NodeMain::~NodeMain() {
@@ -251,6 +257,10 @@ int NodeMain::parse_command_line(int argc, char** argv) {
     std::cerr << name_ << ": --domain: " << options_.domain_id << " is not in [0, 232]\n";
     return 2;
   }
+  if (options_.rt_priority < 0 || options_.rt_priority > 99) {
+    std::cerr << name_ << ": --rt-priority: " << options_.rt_priority << " is not in [0, 99]\n";
+    return 2;
+  }
   if (options_.qos_file.empty()) {
     const char* env = std::getenv("LOLA_QOS_FILE");
     options_.qos_file = (env && *env) ? env : LOLA_DEFAULT_QOS_FILE;
@@ -280,7 +290,17 @@ void NodeMain::watch_signals() {
 }
 
 int NodeMain::run(const std::function<int(NodeContext&)>& body) {
-  signal_thread_ = std::thread([this] { watch_signals(); });
+  signal_thread_ = std::thread([this] { watch_signals(); });  // normal priority
+  if (options_.rt_priority > 0) {
+    // Before the participant exists: the middleware's threads inherit the policy.
+    sched_param param{};
+    param.sched_priority = options_.rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0)
+      log::warn("--rt-priority ", options_.rt_priority, ": no realtime scheduling (",
+                std::strerror(errno), "); running at normal priority");
+    else
+      log::info("realtime scheduling: SCHED_FIFO priority ", options_.rt_priority);
+  }
   try {
     NodeContext context(name_, options_, shutdown_);
     const int rc = body(context);

@@ -162,7 +162,7 @@ int run(const Files& files) {
   planner.start(0);
   publish();
   const planner::Command command = gait_command(scenario);
-  const planner::PlanOutcome answered = planner.command(command, lead);
+  const planner::PlanOutcome answered = planner.command(command, 1 + lead);  // as lola_scenario stamps it
   if (answered.result == planner::PlanOutcome::Result::kRejected)
     throw std::runtime_error("the planner rejected the gait: " + answered.reason);
   if (answered.result == planner::PlanOutcome::Result::kNewPlan) publish();

@@ -259,7 +259,9 @@ class ScenarioPlayer {
 
   void publish_gait(uint64_t t0) {
     lola_msgs::msg::UserCommand c{};
-    c.tick(t0);
+    // Stamped with the first tick of the run (0 means "unknown" to the planner, which would
+    // then answer from whatever tick it reads the command at: not deterministic).
+    c.tick(t0 + 1);
     c.sequence_number(1);
     c.mode(gait_mode(s_.gait.mode));
     for (int i = 0; i < 3 && i < static_cast<int>(s_.gait.velocity.size()); ++i) c.velocity()[i] = s_.gait.velocity[i];

@@ -43,6 +43,9 @@ struct CommonOptions {
       qos_file;  // --qos FILE, else LOLA_QOS_FILE, else config/qos/lola_qos.xml of the source tree
   std::string participant_profile = "lola.participant";
   std::string log_level = "info";  // --log-level error|warn|info|debug
+  // --rt-priority N: SCHED_FIFO priority of the process's threads (the middleware's too, as
+  // they are created after it is set); 0: normal scheduling. Refused rights are a warning.
+  int rt_priority = 0;
 };
 
 /// The Health.state values (lola_msgs Health_Constants, checked at compile time).
