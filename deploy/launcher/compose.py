@@ -37,7 +37,16 @@ def runs_dir(args):
 # --- verbs ----------------------------------------------------------------------------------
 
 def cmd_demo(args):
-    return demo.run(root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args))
+    try:
+        return demo.run_walking(root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
+                                domain=_requested_domain(args))
+    except (FileNotFoundError, ValueError, OSError) as error:
+        print(f"compose: {error}", file=sys.stderr)
+        return 1
+
+
+def cmd_probe(args):
+    return demo.run_probe(root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args))
 
 
 def cmd_up(args):
@@ -232,9 +241,15 @@ def build_parser():
                              help="which run (default: the newest live one)")
 
     demo_verb = verbs.add_parser(
-        "demo", help="run the bus probe over SHM, then UDP, and print its latency")
+        "demo", help="the robot steps in place for 20 s on the simulation graph; a summary and plots")
     demo_verb.add_argument("--runs-dir", metavar="DIR",
                            help="where to put the run directories (default: runs/)")
+    demo_verb.add_argument("--domain", type=_domain_id, metavar="N",
+                           help="DDS domain id (default: $LOLA_DOMAIN, else a free one)")
+    probe_verb = verbs.add_parser(
+        "probe", help="run the bus probe over SHM, then UDP, and print its latency")
+    probe_verb.add_argument("--runs-dir", metavar="DIR",
+                            help="where to put the run directories (default: runs/)")
 
     up = verbs.add_parser("up", help="run a graph in the foreground until it ends or Ctrl-C")
     up.add_argument("--graph", default=DEFAULT_GRAPH, metavar="FILE",
@@ -279,7 +294,7 @@ def build_parser():
     return parser
 
 
-VERBS = {"demo": cmd_demo, "up": cmd_up, "run": cmd_run, "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
+VERBS = {"demo": cmd_demo, "probe": cmd_probe, "up": cmd_up, "run": cmd_run, "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
          "kill": cmd_kill, "restart": cmd_restart}
 
 

@@ -1,11 +1,64 @@
-"""The `demo` verb: the bus probe graph over each transport and QoS path, a table and a plot."""
+"""The `demo` verb: the simulation graph steps in place for 20 s (config/scenarios/
+step_in_place.yaml, lockstep), then a summary a person can read and the plots; and the
+`probe` verb: the bus probe graph over each transport and QoS path, a table and a plot."""
 
+import argparse
 import json
 import os
 import subprocess
+import time
 
 import graph
+import scenario
 import supervisor
+
+DEMO_SCENARIO = "step_in_place"
+
+
+def run_walking(*, root, bin_dir, runs_dir, domain=None):
+    """Plays the demo scenario through `compose run` and summarises its metrics."""
+    out = os.path.join(runs_dir, f"demo-{time.strftime('%Y%m%d-%H%M%S')}")
+    args = argparse.Namespace(scenario=DEMO_SCENARIO, out=out, realtime=False, set=[])
+    code = scenario.run(args, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
+    metrics_file = os.path.join(out, "metrics.json")
+    if not os.path.exists(metrics_file):
+        print("[demo] no metrics: the run did not get as far as measuring")
+        return 1
+    with open(metrics_file, encoding="utf-8") as stream:
+        m = json.load(stream)
+    print()
+    print(_walking_summary(m))
+    plots = [os.path.join(out, n) for n in ("scenario.png", "inclination.png", "com.png", "feet.png")
+             if os.path.exists(os.path.join(out, n))]
+    if plots:
+        print("Plots: " + ", ".join(_display(p) for p in plots))
+    return code
+
+
+def _walking_summary(m):
+    placement = m.get("foot_placement_error_m", {})
+    timing = m.get("timing", {})
+    latency = timing.get("loop_latency_us", {})
+    rows = [
+        ("result", "PASSED" if m.get("success") else f"FAILED: {m.get('failure')}"),
+        ("fell", "yes, at %.2f s" % m["fall_time_s"] if m.get("fell") else "no"),
+        ("simulated time", "%.1f s (%d ticks of 1 ms, %d missed)" % (
+            m.get("duration_s", 0), m.get("ticks", 0), m.get("missed_ticks", 0))),
+        ("max |inclination|", "%.2f deg lateral, %.2f deg sagittal" % (
+            m["max_abs_inclination_deg"]["x"], m["max_abs_inclination_deg"]["y"])),
+        ("rms inclination", "%.2f deg lateral, %.2f deg sagittal" % (
+            m["rms_inclination_deg"]["x"], m["rms_inclination_deg"]["y"])),
+        ("touchdowns", "%d, placed %.1f mm from the plan at most (mean %.1f mm)" % (
+            placement.get("touchdowns", 0), 1000 * placement.get("max", 0), 1000 * placement.get("mean", 0))),
+        ("CoM travelled", "%.3f m" % m.get("distance_m", 0)),
+        ("loop latency", "p50 %.0f us, p99 %.0f us (device/state k -> device/command k+1, wall clock)" % (
+            latency.get("p50", 0), latency.get("p99", 0))),
+        ("real-time factor", "%.2f (lockstep: as fast as the machine allows)" % timing.get("real_time_factor", 0)),
+    ]
+    width = max(len(k) for k, _ in rows)
+    lines = [f"Stepping in place, {DEMO_SCENARIO}.yaml (simulator, hal, planner, local_stabilizer_ik over DDS):"]
+    lines += [f"  {k:<{width}}  {v}" for k, v in rows]
+    return "\n".join(lines)
 
 # (transport, qos) runs: the realtime controller path over SHM and UDP, then the reliable
 # lockstep path and the plain best-effort reference over SHM, to compare against.
@@ -15,7 +68,7 @@ SAMPLES_FILE = "probe_samples.csv"  # every measured round trip (--samples in pr
 PLOT_FILE = "latency.png"
 
 
-def run(*, root, bin_dir, runs_dir):
+def run_probe(*, root, bin_dir, runs_dir):
     probe_graph = os.path.join(root, "deploy", "graphs", "probe.yaml")
     results = []  # (label, run directory, Outcome, result dict or None)
     for transport, qos in RUNS:
