@@ -57,6 +57,9 @@ void from_message(const lola_msgs::msg::SensorState& m, SensorInput& s) {
   s.inclination = {m.inclination()[0], m.inclination()[1]};
   s.inclination_rate = {m.inclination_rate()[0], m.inclination_rate()[1]};
   s.inclination_valid = (m.valid() & valid::VALID_IMU) != 0;
+  s.body_orientation = Eigen::Quaterniond(m.imu_orientation()[0], m.imu_orientation()[1],
+                                          m.imu_orientation()[2], m.imu_orientation()[3]);
+  s.body_orientation_valid = s.inclination_valid;
   const uint32_t foot_bits[2] = {valid::VALID_FOOT_LEFT, valid::VALID_FOOT_RIGHT};
   for (int f = 0; f < 2; ++f) {
     s.sole_wrench[f].force = Eigen::Map<const Eigen::Vector3d>(m.foot_wrench()[f].force().data());
@@ -190,7 +193,7 @@ class LocalStabilizerIkNode {
     have_commanded_ = true;
     last_state_tick_ = tick;
     const bool touchdown = touchdowns_detector_.update(sample_, plan, controller_.executed_targets(),
-                                                          sensors_.joint_position, command_tick);
+                                                          sensors_, command_tick);
     if (touchdown) {
       const TouchdownEvent& td = touchdowns_detector_.last();
       ++touchdowns_;

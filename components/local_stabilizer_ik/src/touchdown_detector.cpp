@@ -23,7 +23,7 @@ void TouchdownDetector::reset(const TaskTargets& targets) {
 
 bool TouchdownDetector::update(const pattern::PatternSample& sample,
                                const pattern::WalkingPattern& plan, const TaskTargets& executed,
-                               const Eigen::VectorXd& measured_q, uint64_t tick) {
+                               const SensorInput& measured, uint64_t tick) {
   bool touchdown = false;
   for (int f = 0; f < 2; ++f) {
     const bool swing = !executed.contact[f];
@@ -33,21 +33,20 @@ bool TouchdownDetector::update(const pattern::PatternSample& sample,
     } else if (in_swing_[f]) {
       // The sole relative to the other (stance) sole, from the measured posture.
       const int other = 1 - f;
-      model::forward_kinematics(robot_.model, data_, Eigen::Isometry3d::Identity(), measured_q);
+      Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+      if (measured.body_orientation_valid) base.linear() = measured.body_orientation.normalized().toRotationMatrix();
+      model::forward_kinematics(robot_.model, data_, base, measured.joint_position);
       const Eigen::Isometry3d& X_s = data_.frame_poses[robot_.description.sole_frames[other]];
       const Eigen::Isometry3d& X_n = data_.frame_poses[robot_.description.sole_frames[f]];
       const Eigen::Isometry3d relative = X_s.inverse(Eigen::Isometry) * X_n;
-      // Levelled: the stance sole's heading alone carries it into the plane.
+      // The stance sole's heading on the ground: measured, or chained from its touchdown.
+      if (measured.body_orientation_valid) ground_yaw_[other] = heading(X_s.rotation());
+      // The stance sole is flat on the ground: the offset and the turn in its own frame are
+      // the offset and the turn on the ground, carried into the plane by its heading.
       const double stance_yaw = ground_yaw_[other];
-      const Eigen::Vector3d d_s = relative.translation();
-      // The relative offset in the stance sole's levelled frame: its own tilt removed.
-      const Eigen::Matrix3d R_s = X_s.rotation();
-      const Eigen::Vector3d d_level =
-          Eigen::AngleAxisd(-heading(R_s), Eigen::Vector3d::UnitZ()) * (R_s * d_s);
-      const Eigen::Vector2d offset =
-          Eigen::Rotation2Dd(stance_yaw) * d_level.head<2>();
-      ground_position_[f] = ground_position_[other] + offset;
-      ground_yaw_[f] = stance_yaw + (heading(X_n.rotation()) - heading(R_s));
+      ground_position_[f] =
+          ground_position_[other] + Eigen::Rotation2Dd(stance_yaw) * relative.translation().head<2>();
+      ground_yaw_[f] = stance_yaw + heading(relative.rotation());
       last_.side = f;
       last_.step_index = swing_step_[f];
       last_.tick = tick;

@@ -7,6 +7,9 @@ add_executable(ik_test
   damped_least_squares_test.cpp
   local_stabilizer_ik_test.cpp
   local_stabilizer_test.cpp
+  pattern_targets_test.cpp
+  placement_feedback_test.cpp
+  touchdown_detector_test.cpp
   whole_body_ik_test.cpp)
 target_link_libraries(ik_test PRIVATE lola_wbik GTest::gtest GTest::gtest_main)
 target_compile_definitions(ik_test PRIVATE

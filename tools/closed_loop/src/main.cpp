@@ -9,6 +9,7 @@
 //
 //   lola_closed_loop --scenario config/scenarios/step_in_place.yaml [--out log.csv]
 //
+// LOLA_CL_DEBUG=1 prints each touchdown (odometry, commanded, true) on stderr.
 // Prints one JSON object of metrics; the CSV has one row per tick (truth, plan, executed,
 // local stabilizer). Exit code 0 iff the scenario's success criteria hold, 4 if not.
 #include <cmath>
@@ -103,6 +104,8 @@ void to_sensor_input(const hal::SensorSample& s, local_stabilizer_ik::SensorInpu
   in.inclination = s.inclination;
   in.inclination_rate = s.inclination_rate;
   in.inclination_valid = true;
+  in.body_orientation = s.body_orientation;
+  in.body_orientation_valid = true;
   for (int f = 0; f < 2; ++f) {
     in.sole_wrench[f].force = s.sole_wrench[f].force;
     in.sole_wrench[f].torque = s.sole_wrench[f].torque;
@@ -210,8 +213,9 @@ int run(const Files& files) {
       touchdowns.reset(targets);
     }
     const local_stabilizer_ik::JointSetpoint& setpoint = controller.step(targets, input);
-    if (touchdowns.update(sample, plan, controller.executed_targets(), input.joint_position, k + 1)) {
+    if (touchdowns.update(sample, plan, controller.executed_targets(), input, k + 1)) {
       const local_stabilizer_ik::TouchdownEvent& td = touchdowns.last();
+      // LOLA_CL_DEBUG=1: each touchdown as reported (leg odometry), commanded and true.
       if (std::getenv("LOLA_CL_DEBUG"))
         std::fprintf(stderr, "touchdown %u side %d at %llu: odometry (%.4f, %.4f, %.4f rad), executed (%.4f, %.4f), truth (%.4f, %.4f)\n",
                      td.step_index, td.side, static_cast<unsigned long long>(td.tick), td.position.x(), td.position.y(), td.yaw,

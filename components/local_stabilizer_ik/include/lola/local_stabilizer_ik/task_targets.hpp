@@ -87,6 +87,10 @@ struct SensorInput {
   Eigen::Vector2d inclination = Eigen::Vector2d::Zero();
   Eigen::Vector2d inclination_rate = Eigen::Vector2d::Zero();
   bool inclination_valid = false;
+  // Upper-body (IMU) orientation w.r.t. the gravity-aligned world, the hal's imu_orientation:
+  // its heading tells a stance foot's yaw on the ground (TouchdownDetector).
+  Eigen::Quaterniond body_orientation = Eigen::Quaterniond::Identity();
+  bool body_orientation_valid = false;
   std::array<FootWrench, 2> sole_wrench;  // [kLeft, kRight]
   std::array<bool, 2> sole_wrench_valid{false, false};
   std::array<bool, 2> contact{false, false};  // measured contact flags (hal, with hysteresis)

@@ -1,9 +1,11 @@
 // Touchdowns of the executed pattern, for control/modification (DESIGN.md section 5): a foot
 // whose planned contact goes from swing to stance has touched down. Where: leg odometry. The
-// foot it stepped from stands where it landed (its reported pose, or the executed one for the
-// first step), and the measured joint angles give the new sole's pose relative to it (the
-// kinematics from sole to sole, so tilt, drive deflections and early or late landings are in
-// it, but not a slipping foot). The planner re-anchors the following steps at that pose when
+// foot it stepped from stands where it landed (its reported position, or the executed one for
+// the first step); its heading on the ground is measured now (the IMU's orientation through
+// the measured joint angles: a stance foot that turned on the ground while the other swung,
+// as it does when walking, is seen), and the measured joint angles give the new sole's pose
+// relative to it (the kinematics from sole to sole: tilt, drive deflections and early or late
+// landings are in it; a stance foot sliding on the ground is not). The planner re-anchors the following steps at that pose when
 // it differs from the plan, so the plan follows the feet instead of the feet drifting from a
 // plan that believes them elsewhere. No allocation.
 #pragma once
@@ -35,10 +37,11 @@ class TouchdownDetector {
   /// feet stand where `targets` (the pattern at the resync) has them.
   void reset(const TaskTargets& targets);
   /// One tick: `sample` and `plan` the pattern evaluated for `tick`, `executed` what the
-  /// controller executes at it, `measured_q` the measured joint angles. True if a foot
-  /// touched down at this tick (last() then).
+  /// controller executes at it, `measured` the measurements (joint angles; the body
+  /// orientation when valid, else the headings are chained from sole to sole). True if a
+  /// foot touched down at this tick (last() then).
   bool update(const pattern::PatternSample& sample, const pattern::WalkingPattern& plan,
-              const TaskTargets& executed, const Eigen::VectorXd& measured_q, uint64_t tick);
+              const TaskTargets& executed, const SensorInput& measured, uint64_t tick);
   const TouchdownEvent& last() const { return last_; }
   uint32_t count() const { return count_; }  // touchdowns since construction
 
