@@ -187,11 +187,13 @@ TEST(HalBus, SilentControllerMakesTheHalExtrapolateHoldThenDamp) {
   rig.joint_command.publish(rig.command(1));  // the controller's only command, for tick 2
   lola_msgs::msg::JointCommand c{};
   ASSERT_EQ(rig.device_command.wait_for_tick(2, 10s, c), WaitResult::kSample);
-  // The device keeps ticking (2 s at 1 kHz, sent in bursts); the hal answers every tick.
+  // The device keeps ticking (2 s at 1 kHz, sent in bursts). At sample 2 the controller's
+  // answer (the command for 3) may still come; from sample 3 on, the missing command for the
+  // sample's own tick is a miss, and the hal answers every tick itself.
   std::set<uint8_t> modes;
   for (uint64_t tick = 2; tick <= 2000; ++tick) {
     rig.device_state.publish(rig.good_state(tick));
-    if (tick <= 20) {  // one by one while it extrapolates: none of those answers may be missed
+    if (tick >= 3 && tick <= 20) {  // one by one while it extrapolates: none may be missed
       ASSERT_EQ(rig.device_command.wait_for_tick(tick + 1, 10s, c), WaitResult::kSample) << tick;
       modes.insert(c.mode());
     } else if (tick % 50 == 0) {
