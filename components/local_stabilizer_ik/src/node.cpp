@@ -110,8 +110,8 @@ class LocalStabilizerIkNode {
   }
 
   int run() {
-    // READY once a plan is there and both ends of the loop are matched: from then on every
-    // sensor sample is answered (a lockstep device may start).
+    // READY once a plan is there and a sensor sample was answered through to the hal: from
+    // then on every sample is answered (a lockstep device may start).
     ctx_.health().set_state(bus::HealthState::kStarting, "waiting for a plan, sensors and the hal");
     while (!ready_to_command()) {
       if (ctx_.shutdown().wait_for(5ms)) return 0;
@@ -125,8 +125,9 @@ class LocalStabilizerIkNode {
  private:
   bool ready_to_command() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return (plans_.has_plan() || plans_.has_pending()) && sensors_in_->matched() > 0 &&
-           command_out_.matched() > 0;
+    // Answered a sample, not only matched: the hal's writer may match this reader later than
+    // this reader matches it (a paused device's tick is republished, so a sample comes).
+    return have_commanded_ && command_out_.matched() > 0;
   }
 
   void on_plan(const lola_msgs::msg::WalkingPlan& m) {

@@ -15,6 +15,7 @@
 // recorded.
 #include "node.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -118,8 +119,11 @@ class RecordNode {
   }
 
   int run() {
+    // READY once a truth sample arrived, not only once the reader matched: matching is seen
+    // from each side at its own time, and a sample the simulator sends before its writer
+    // matched this reader is lost (a paused simulator republishes its tick, so this comes).
     ctx_.health().set_state(bus::HealthState::kStarting, "waiting for rt/lola/sim/truth");
-    while (truth_in_->matched() == 0) {
+    while (!truth_seen_.load()) {
       if (ctx_.shutdown().wait_for(5ms)) break;
     }
     if (!ctx_.shutdown().requested()) ctx_.announce_ready();
@@ -145,6 +149,7 @@ class RecordNode {
 
  private:
   void on_truth(const lola_msgs::msg::GroundTruth& m) {
+    truth_seen_.store(true);
     std::lock_guard<std::mutex> lock(mutex_);
     from_message(m, truth_);
     rows_.offer_truth(truth_);
@@ -226,6 +231,7 @@ class RecordNode {
   std::atomic<int64_t>& rows_without_own_sensors_;
   std::atomic<int64_t>& plans_refused_;
   // Declared last: destroyed first, so no callback runs on a half-destroyed node.
+  std::atomic<bool> truth_seen_{false};  // a truth sample arrived (READY)
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::ExecutedModificationPubSubType>>
       modification_in_;

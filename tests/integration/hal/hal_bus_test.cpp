@@ -75,12 +75,18 @@ struct Rig {
     if (!hal.wait_for_line(
             lola::test::Stream::out, [](const std::string& l) { return l == "READY"; }, 20s))
       return false;
-    if (!lola::bus::wait_until([&] { return joint_command.matched() > 0 && sensors.matched() > 0; },
-                               20s, shutdown))
+    if (!lola::bus::wait_until([&] {
+          return joint_command.matched() > 0 && sensors.matched() > 0 && device_state.matched() > 0;
+        }, 20s, shutdown))
       return false;
-    device_state.publish(good_state(1));
+    // Each side sees the match at its own time: the first sample may go out before the hal's
+    // reader is known to this writer. Repeat it (the hal republishes a repeated tick) until seen.
     lola_msgs::msg::SensorState first{};
-    return sensors.wait_for_tick(1, 10s, first) == WaitResult::kSample;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      device_state.publish(good_state(1));
+      if (sensors.wait_for_tick(1, 100ms, first) == WaitResult::kSample) return true;
+    }
+    return false;
   }
   /// The reasons of the hal's health reports seen within `duration`, while the device keeps
   /// publishing good samples from tick `next_tick` at about 1 kHz (a silent device would

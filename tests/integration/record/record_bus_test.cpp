@@ -1,6 +1,7 @@
 // lola_record seen from the bus: the test plays the simulator (rt/lola/sim/truth), the hal
 // (rt/lola/sensors) and the local stabilizer (rt/lola/control/modification) and reads the
 // CSV the process wrote. Domain id 7.
+#include <atomic>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -71,10 +72,27 @@ TEST(RecordBus, OneRowPerTruthTickJoinedWithItsSensors) {
       participant, lola::bus::topics::kModification);
 
   auto record = start_record(dir.path());
-  ASSERT_TRUE(record.wait_for_line(
-      lola::test::Stream::out, [](const std::string& l) { return l == "READY"; }, 20000ms))
-      << record.transcript();
-  // READY means the truth reader is matched; the others match at about the same time.
+  // READY comes with the first truth sample: publish tick 0 as a paused simulator does (every
+  // 100 ms; the recorder writes a repeated tick once).
+  lola_msgs::msg::GroundTruth t{};
+  t.com_position() = {0.0, 0.0, 0.93};  // tick 0 as the loop below sends it
+  t.contact_force() = {0, 0, 290.0, 0, 0, 291.0};
+  std::atomic<bool> ready{false};
+  std::thread paused_device([&] {
+    while (!ready.load()) {
+      truth.publish(t);
+      std::this_thread::sleep_for(100ms);
+    }
+  });
+  const bool got_ready = record
+                             .wait_for_line(lola::test::Stream::out,
+                                            [](const std::string& l) { return l == "READY"; },
+                                            20000ms)
+                             .has_value();
+  ready.store(true);
+  paused_device.join();
+  ASSERT_TRUE(got_ready) << record.transcript();
+  // The truth path is up; the others match at about the same time.
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   while ((sensors.matched() == 0 || modification.matched() == 0) &&
          std::chrono::steady_clock::now() < deadline)
@@ -82,7 +100,6 @@ TEST(RecordBus, OneRowPerTruthTickJoinedWithItsSensors) {
   ASSERT_GT(sensors.matched(), 0);
 
   constexpr uint64_t kTicks = 300;
-  lola_msgs::msg::GroundTruth t{};
   lola_msgs::msg::SensorState s{};
   lola_msgs::msg::ExecutedModification m{};
   for (uint64_t k = 0; k < kTicks; ++k) {

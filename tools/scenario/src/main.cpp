@@ -150,6 +150,13 @@ class ScenarioPlayer {
         lola::log::error("no simulator on domain ", ctx_.participant().domain_id(), " within 60 s");
         return 1;
       }
+      // A truth sample, not only a match: this reader matched does not mean the simulator's
+      // writer matched it, and the ticks it sends before that are lost. The paused simulator
+      // republishes tick 0 every 100 ms.
+      if (truth_.wait_for_tick(0, 30s, t) != lola::bus::WaitResult::kSample) {
+        lola::log::error("no sim/truth from the paused simulator within 30 s");
+        return 1;
+      }
     } else {
       // A running simulator: its next truth sample anchors the scenario's time.
       if (truth_.wait_for_tick(0, 60s, t) != lola::bus::WaitResult::kSample) {
