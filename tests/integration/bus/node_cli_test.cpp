@@ -46,7 +46,8 @@ TEST(NodeCli, UnknownFlagPrintsUsageAndExitsTwo) {
 
 TEST(NodeCli, BadFlagValuesExitTwo) {
   for (const auto& args : std::vector<std::vector<std::string>>{
-           {"--rate", "fast"}, {"--domain", "999"}, {"--log-level", "loud"}, {"--role", "pang"}}) {
+           {"--rate", "fast"}, {"--domain", "999"}, {"--log-level", "loud"}, {"--role", "pang"},
+           {"--transport", "tcp"}, {"--rt-priority", "120"}}) {
     const RunResult r = probe(args);
     ASSERT_TRUE(r.status);
     EXPECT_EQ(r.status->code, 2) << args[0] << " " << args[1] << ": " << r.err;

@@ -113,9 +113,13 @@ struct Bus {
 
 constexpr const char* kConfig = LOLA_SOURCE_DIR "/config/planner.yaml";
 
+// UDP only: a planner is SIGKILLed and restarted here, and Fast DDS 2.9's shared-memory
+// transport can lose a restarted process's data for good when it takes over the dead one's
+// port (eProsima/Fast-DDS#4728, fixed after 2.9): the restarted planner then never sees a tick.
 lola::test::Process start_planner(int domain) {
   return lola::test::Process({{LOLA_PLANNER, "--domain", std::to_string(domain), "--config",
-                               kConfig, "--tick-topic", "rt/lola/device/state"},
+                               kConfig, "--tick-topic", "rt/lola/device/state", "--transport",
+                               "udp"},
                               {{"SKIP_DEFAULT_XML_FILE", "1"}}});
 }
 

@@ -5,5 +5,7 @@ target_compile_definitions(scenario_run_test PRIVATE
   LOLA_BIN_DIR="$<TARGET_FILE_DIR:lola_sim>")
 add_dependencies(scenario_run_test lola_sim lola_hal lola_scenario)
 lola_target_warnings(scenario_run_test)
-gtest_discover_tests(scenario_run_test PROPERTIES LABELS integration TIMEOUT 300
+# RUN_SERIAL: each runs the six-process sim graph; beside other tests on a 2-core machine
+# the scenario player fell more than its 2 s of truth history behind (samples_missed).
+gtest_discover_tests(scenario_run_test PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
                      ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")

@@ -139,6 +139,7 @@ class NodeMain {
   int run(const std::function<int(NodeContext&)>& body);
 
  private:
+  std::string transport_ = "shm";  // --transport shm|udp
   int parse_command_line(int argc, char** argv);
   void watch_signals();
 
