@@ -16,6 +16,6 @@ lola_target_warnings(lola_wbik)
 
 # lola_local_stabilizer_ik: the process (src/node.cpp; README.md lists its ports).
 add_executable(lola_local_stabilizer_ik src/main.cpp src/node.cpp)
-target_link_libraries(lola_local_stabilizer_ik PRIVATE lola_wbik lola_bus)
+target_link_libraries(lola_local_stabilizer_ik PRIVATE lola_wbik lola_device lola_bus)
 target_compile_definitions(lola_local_stabilizer_ik PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lola_target_warnings(lola_local_stabilizer_ik)

@@ -19,13 +19,6 @@ using namespace std::chrono_literals;
 namespace status = lola_msgs::msg::DeviceState_Constants;
 namespace control = lola_msgs::msg::SimControl_Constants;
 
-/// Logs the 1st, 10th, 100th, ... occurrence, so a flood of bad input cannot flood the log.
-bool worth_logging(int64_t count) {
-  while (count >= 10 && count % 10 == 0)
-    count /= 10;
-  return count == 1;
-}
-
 class SimulatorNode {
  public:
   SimulatorNode(bus::NodeContext& ctx, const model::Robot& robot, const SimNodeConfig& config)
@@ -131,7 +124,7 @@ class SimulatorNode {
       consider(command_msg_, next);
     } else if (r == bus::WaitResult::kTimeout) {
       const int64_t n = lockstep_timeouts_.fetch_add(1) + 1;
-      if (worth_logging(n))
+      if (log::worth_logging(n))
         log::warn("lockstep: no command for tick ", next, " within ",
                   config_.device.lockstep_timeout_s, " s; advancing on the last one (", n,
                   " timeouts so far)");
@@ -156,7 +149,7 @@ class SimulatorNode {
     const device::CommandCheck check = checker_.check(incoming_, now, applied_);
     if (!check.ok()) {
       const int64_t n = rejected_.fetch_add(1) + 1;
-      if (worth_logging(n))
+      if (log::worth_logging(n))
         log::warn("rejected device/command: ", check.reason.data(), " (", n, " so far)");
       last_reject_tick_ = now;
       ctx_.health().set_state(bus::HealthState::kDegraded,

@@ -283,6 +283,24 @@ int NodeMain::parse(int argc, char** argv) {
     log::error(options_.config_file, ": this node takes no config file");
     return 1;
   }
+  return apply_time_mode();
+}
+
+void NodeMain::add_time_mode_flags(std::string* time_mode, const std::string& lockstep_help,
+                                   const std::string& realtime_help) {
+  time_mode_ = time_mode;
+  cli_.add_switch("--lockstep", lockstep_help, &lockstep_);
+  cli_.add_switch("--realtime", realtime_help, &realtime_);
+}
+
+int NodeMain::apply_time_mode() {
+  if (!time_mode_) return -1;
+  if (lockstep_ && realtime_) {
+    std::cerr << name_ << ": --lockstep and --realtime exclude each other\n" << cli_.usage();
+    return 2;
+  }
+  if (lockstep_) *time_mode_ = "lockstep";
+  if (realtime_) *time_mode_ = "realtime";
   return -1;
 }
 

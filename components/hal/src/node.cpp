@@ -32,12 +32,6 @@ namespace valid = lola_msgs::msg::SensorState_Constants;
 
 constexpr uint64_t kRestartTicks = 50;
 
-bool worth_logging(int64_t count) {
-  while (count >= 10 && count % 10 == 0)
-    count /= 10;
-  return count == 1;
-}
-
 void from_message(const lola_msgs::msg::DeviceState& m, DeviceSample& s) {
   s.tick = m.tick();
   s.stamp_ns = m.stamp_ns();
@@ -156,7 +150,7 @@ class HalNode {
     }
     if (!converter_.convert(raw_, sample_)) {
       const int64_t n = samples_rejected_.fetch_add(1) + 1;
-      if (worth_logging(n))
+      if (log::worth_logging(n))
         log::warn("rejected device/state: ", converter_.reason(), " (", n, " so far)");
       snprintf(last_problem_.data(), last_problem_.size(), "rejected device/state: %s",
                converter_.reason());
@@ -184,7 +178,7 @@ class HalNode {
     const device::CommandCheck check = gate_.accept(incoming_, sample_.tick + 1, outgoing_);
     if (!check.ok()) {
       const int64_t n = commands_rejected_.fetch_add(1) + 1;
-      if (worth_logging(n))
+      if (log::worth_logging(n))
         log::warn("rejected control/joint_command: ", check.reason.data(), " (", n, " so far)");
       snprintf(last_problem_.data(), last_problem_.size(), "rejected joint command: %s",
                check.reason.data());

@@ -2,7 +2,7 @@
 #include <optional>
 
 #include "lola/bus/node.hpp"
-#include "lola/model/robot_description.hpp"
+#include "lola/device/robot_loading.hpp"
 #include "node.hpp"
 
 int main(int argc, char** argv) {
@@ -14,30 +14,17 @@ int main(int argc, char** argv) {
   lola::local_stabilizer_ik::NodeConfig config;
   std::string urdf = LOLA_SOURCE_DIR "/config/robot/lola.urdf";
   std::string robot_file = LOLA_SOURCE_DIR "/config/robot/lola.yaml";
-  bool lockstep = false, realtime = false;
   node.cli().add("--urdf", "FILE", "robot URDF (default config/robot/lola.urdf)", &urdf);
   node.cli().add("--robot", "FILE", "robot description YAML (default config/robot/lola.yaml)",
                  &robot_file);
-  node.cli().add_switch("--lockstep", "reliable readers (the graph runs in lockstep)", &lockstep);
-  node.cli().add_switch("--realtime", "newest-sample readers (the graph runs in realtime)",
-                        &realtime);
+  node.add_time_mode_flags(&config.time_mode, "reliable readers (the graph runs in lockstep)",
+                           "newest-sample readers (the graph runs in realtime)");
   if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;
-  if (lockstep && realtime) {
-    lola::log::error("--lockstep and --realtime exclude each other");
-    return 2;
-  }
-  if (lockstep) config.time_mode = "lockstep";
-  if (realtime) config.time_mode = "realtime";
   std::optional<lola::model::Robot> robot;
   try {
-    robot.emplace(lola::model::load_robot(urdf, robot_file));
+    robot.emplace(lola::device::load_bus_robot(urdf, robot_file));
   } catch (const lola::config::ConfigError& e) {
     lola::log::error(e.what());
-    return 1;
-  }
-  if (robot->model.joint_count() != 24) {
-    lola::log::error(urdf, ": ", robot->model.joint_count(),
-                     " actuated joints; the bus carries exactly 24");
     return 1;
   }
   try {

@@ -45,12 +45,6 @@ namespace {
 using namespace std::chrono_literals;
 namespace valid = lola_msgs::msg::SensorState_Constants;
 
-bool worth_logging(int64_t count) {
-  while (count >= 10 && count % 10 == 0)
-    count /= 10;
-  return count == 1;
-}
-
 void from_message(const lola_msgs::msg::SensorState& m, SensorInput& s) {
   const int n = static_cast<int>(s.joint_position.size());
   s.joint_position = Eigen::Map<const Eigen::VectorXd>(m.joint_position().data(), n);
@@ -161,7 +155,7 @@ class LocalStabilizerIkNode {
     }
     plans_.advance(command_tick);
     if (!plans_.has_plan()) {
-      if (worth_logging(++samples_without_plan_)) log::warn("sensor tick ", tick, ": no plan yet");
+      if (log::worth_logging(++samples_without_plan_)) log::warn("sensor tick ", tick, ": no plan yet");
       return;
     }
     const pattern::WalkingPattern& plan = plans_.active();
@@ -170,7 +164,7 @@ class LocalStabilizerIkNode {
     from_message(m, sensors_);
     if (!sensors_.joint_position.allFinite() || (m.valid() & valid::VALID_JOINTS) == 0) {
       // The hal forwards only checked samples; a sample without joints cannot be answered.
-      if (worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": joints not valid");
+      if (log::worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": joints not valid");
       return;
     }
     if (synchronized_ && have_commanded_ && tick > last_state_tick_ + resync_gap_ticks_) {
@@ -187,7 +181,7 @@ class LocalStabilizerIkNode {
       const JointSetpoint& setpoint = controller_.step(targets_, sensors_);
       publish_command(setpoint, command_tick, tick, m.stamp_ns());
     } catch (const std::exception& e) {
-      if (worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": ", e.what());
+      if (log::worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": ", e.what());
       note_problem(e.what());
       return;
     }

@@ -4,6 +4,7 @@
 // person reads goes to stderr, one line per call, so compose can prefix and store it.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -22,6 +23,14 @@ void set_component(std::string name);
 
 /// Writes one line "<component> <level>: <message>" if `level` is enabled. Thread-safe.
 void write(Level level, std::string_view message);
+
+/// True for the 1st, 10th, 100th, ... occurrence of something counted: log those, so a
+/// flood of bad input cannot flood the log.
+inline bool worth_logging(int64_t count) {
+  while (count >= 10 && count % 10 == 0)
+    count /= 10;
+  return count == 1;
+}
 
 namespace detail {
 template <class... Args>

@@ -130,17 +130,26 @@ class NodeMain {
       return 1;
     }
     cli_.apply();  // flags override the file
-    return -1;
+    return apply_time_mode();
   }
   /// For nodes without a config file.
   int parse(int argc, char** argv);
+
+  /// Adds --lockstep and --realtime (DESIGN.md section 4): after parse() they set
+  /// `*time_mode` to "lockstep" or "realtime" over the config file's value; both at once is a
+  /// usage error (parse() returns 2). Call before parse().
+  void add_time_mode_flags(std::string* time_mode, const std::string& lockstep_help,
+                           const std::string& realtime_help);
 
   /// Creates the participant and runs `body`; returns its exit code, or 1 if it threw.
   int run(const std::function<int(NodeContext&)>& body);
 
  private:
   std::string transport_ = "shm";  // --transport shm|udp
+  std::string* time_mode_ = nullptr;  // add_time_mode_flags()
+  bool lockstep_ = false, realtime_ = false;
   int parse_command_line(int argc, char** argv);
+  int apply_time_mode();  // -1, or 2 for both flags
   void watch_signals();
 
   std::string name_;
