@@ -3,7 +3,8 @@
 add_library(lola_test_support STATIC
   src/process.cpp
   src/files.cpp
-  src/json.cpp)
+  src/json.cpp
+  src/compose_run.cpp)
 target_include_directories(lola_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lola_test_support PUBLIC Threads::Threads)
 lola_target_warnings(lola_test_support)

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "lola/test/compose_run.hpp"
 #include "lola/test/files.hpp"
 #include "lola/test/process.hpp"
 
@@ -13,11 +14,7 @@ namespace {
 using namespace std::chrono_literals;
 
 lola::test::RunResult compose_run(const std::vector<std::string>& args, int domain) {
-  std::vector<std::string> argv{LOLA_SOURCE_DIR "/deploy/compose", "run", "--domain",
-                                std::to_string(domain)};
-  argv.insert(argv.end(), args.begin(), args.end());
-  return lola::test::run({argv, {{"LOLA_COMPOSE_NO_BUILD", "1"}, {"LOLA_BIN_DIR", LOLA_BIN_DIR}}},
-                         240s);
+  return lola::test::compose_run(LOLA_SOURCE_DIR, LOLA_BIN_DIR, domain, args, 240s);
 }
 
 TEST(ScenarioRun, StandingScenarioPassesAndWritesItsMetrics) {
@@ -50,12 +47,6 @@ TEST(ScenarioRun, FailedCriteriaGiveANonZeroExitAndTheReason) {
   EXPECT_NE(r.out.find("travelled"), std::string::npos) << r.out;
 }
 
-/// metrics.json without its wall-clock `timing` block.
-std::string without_timing(const std::string& metrics) {
-  const auto at = metrics.find("\"timing\"");
-  return at == std::string::npos ? metrics : metrics.substr(0, at);
-}
-
 TEST(ScenarioRun, TheSameScenarioTwiceGivesIdenticalMetricsAndLogs) {
   lola::test::TempDir out("scenario_run");
   std::string metrics[2], log[2];
@@ -66,7 +57,7 @@ TEST(ScenarioRun, TheSameScenarioTwiceGivesIdenticalMetricsAndLogs) {
                                 dir, "--runs-dir", out.path()},
                                139);
     ASSERT_TRUE(r.status && r.status->success()) << r.out << r.err;
-    metrics[i] = without_timing(lola::test::read_file(dir + "/metrics.json").value_or("missing"));
+    metrics[i] = lola::test::metrics_without_timing(lola::test::read_file(dir + "/metrics.json").value_or("missing"));
     log[i] = lola::test::read_file(dir + "/log.csv").value_or("missing");
   }
   EXPECT_EQ(metrics[0], metrics[1]);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "lola/test/compose_run.hpp"
 #include "lola/test/files.hpp"
 #include "lola/test/json.hpp"
 #include "lola/test/process.hpp"
@@ -27,12 +28,9 @@ ComposeRun compose_run(lola::test::TempDir& out, const std::string& name,
                 const std::vector<std::string>& args, int domain) {
   ComposeRun run;
   run.dir = out.path() + "/" + name;
-  std::vector<std::string> argv{LOLA_SOURCE_DIR "/deploy/compose", "run", "--domain",
-                                std::to_string(domain), "--out", run.dir, "--runs-dir",
-                                out.path()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  run.result = lola::test::run(
-      {argv, {{"LOLA_COMPOSE_NO_BUILD", "1"}, {"LOLA_BIN_DIR", LOLA_BIN_DIR}}}, 360s);
+  std::vector<std::string> all{"--out", run.dir, "--runs-dir", out.path()};
+  all.insert(all.end(), args.begin(), args.end());
+  run.result = lola::test::compose_run(LOLA_SOURCE_DIR, LOLA_BIN_DIR, domain, all, 360s);
   return run;
 }
 
@@ -40,12 +38,6 @@ Json metrics_of(const ComposeRun& run) {
   const auto text = lola::test::read_file(run.dir + "/metrics.json");
   if (!text) throw std::runtime_error("no metrics.json in " + run.dir);
   return Json::parse(*text);
-}
-
-/// metrics.json without its wall-clock `timing` block.
-std::string without_timing(const std::string& metrics) {
-  const auto at = metrics.find("\"timing\"");
-  return at == std::string::npos ? metrics : metrics.substr(0, at);
 }
 
 void print_figures(const char* what, const Json& m) {
@@ -132,7 +124,7 @@ TEST(Walking, LockstepRunsAreDeterministic) {
                                 {"--scenario", "step_in_place", "--set", "duration_s=4.0"}, 8);
     ASSERT_TRUE(run.result.status && run.result.status->success())
         << run.result.out << run.result.err;
-    metrics[i] = without_timing(lola::test::read_file(run.dir + "/metrics.json").value_or("-"));
+    metrics[i] = lola::test::metrics_without_timing(lola::test::read_file(run.dir + "/metrics.json").value_or("-"));
     log[i] = lola::test::read_file(run.dir + "/log.csv").value_or("missing");
   }
   EXPECT_EQ(metrics[0], metrics[1]);
