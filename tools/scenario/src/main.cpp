@@ -170,8 +170,17 @@ class ScenarioPlayer {
       lola::log::error("the simulator does not read sim/push");
       return 1;
     }
+    // The planner must have the gait command before the clock starts: matched from this side
+    // and acknowledged, not only published (a command delivered late, after a match the
+    // planner saw later, is answered from a later tick: the run would differ).
+    const bool planner_reads = lola::bus::wait_until([&] { return user_.matched() > 0; }, 10s, ctx_.shutdown());
+    if (!planner_reads) lola::log::warn("nobody reads user/command (no planner in the graph?)");
     publish_gait(t0);
     publish_pushes(t0);
+    if (planner_reads && !user_.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)))
+      lola::log::warn("user/command not acknowledged within 10 s: the plan may start late");
+    if (!s_.pushes.empty() && !push_.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)))
+      lola::log::warn("sim/push not acknowledged within 10 s");
     if (sim_paused_) {
       lola_msgs::msg::SimControl run{};
       run.sequence_number(1);
