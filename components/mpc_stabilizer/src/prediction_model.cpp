@@ -1,0 +1,185 @@
+#include "lola/mpc_stabilizer/prediction_model.hpp"
+
+#include <cmath>
+
+namespace lola::mpc_stabilizer {
+namespace {
+
+// Per mass, with c = cos(phi), s = sin(phi), w = phidot (derivation in the README):
+//   a = -x s + zeta c, b = -x c - zeta s           (p_z - z and -p_x)
+//   va = -xd s + zetad c, vb = -xd c - zetad s      (their rates at fixed phi)
+//   alpha_x = xdd c + zetadd s + 2 w va + w^2 b     (p_x'' without the qddot terms)
+//   alpha_z = -xdd s + zetadd c + 2 w vb - w^2 a    (p_z'' without the qddot terms)
+// Jacobian of p w.r.t. q: [[0, a], [1, b]], so
+//   M += m [[1, b], [b, x^2 + zeta^2]],  h += m [alpha_z + g, a alpha_x + b (alpha_z + g)].
+struct MassTerms {
+  double a, b, va, vb, ax, az;
+};
+
+MassTerms terms(const MassMotion& m, double c, double s, double w) {
+  MassTerms t;
+  t.a = -m.x * s + m.zeta * c;
+  t.b = -m.x * c - m.zeta * s;
+  t.va = -m.xd * s + m.zetad * c;
+  t.vb = -m.xd * c - m.zetad * s;
+  t.ax = m.xdd * c + m.zetadd * s + 2.0 * w * t.va + w * w * t.b;
+  t.az = -m.xdd * s + m.zetadd * c + 2.0 * w * t.vb - w * w * t.a;
+  return t;
+}
+
+}  // namespace
+
+Eigen::Vector2d PredictionModel::acceleration(const Eigen::Vector4d& s, const ModelInputs& in,
+                                              ContactState* contacts) const {
+  return evaluate<false>(s, in, nullptr, contacts);
+}
+
+Eigen::Vector2d PredictionModel::acceleration(const Eigen::Vector4d& s, const ModelInputs& in,
+                                              ModelPartials& d, ContactState* contacts) const {
+  return evaluate<true>(s, in, &d, contacts);
+}
+
+template <bool kPartials>
+Eigen::Vector2d PredictionModel::evaluate(const Eigen::Vector4d& st, const ModelInputs& in,
+                                          ModelPartials* d, ContactState* contacts) const {
+  const double phi = st[1], zd = st[2], w = st[3];
+  const double c = std::cos(phi), s = std::sin(phi);
+  const double g = p_.gravity;
+  const MassMotion* motion[3] = {&in.body, &in.feet[0], &in.feet[1]};
+  const double mass[3] = {p_.body_mass, p_.foot_mass, p_.foot_mass};
+
+  // Mass matrix M = [[m00, m01], [m01, m11]] and h, with their partials.
+  double m00 = 0.0, m01 = 0.0, m11 = p_.body_inertia, hz = 0.0, hp = 0.0;
+  MassTerms t[3];
+  // Partials of r = lambda_p + T - h (2 rows) and of M: per variable.
+  // State variables: 0 z, 1 phi, 2 zdot, 3 phidot. dM only w.r.t. phi and each x_j.
+  Eigen::Matrix<double, 2, 4> dr_state = Eigen::Matrix<double, 2, 4>::Zero();
+  Eigen::Matrix<double, 2, 3> dr_mass[3];
+  double dm01_dphi = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    const MassMotion& mm = *motion[j];
+    const double m = mass[j];
+    t[j] = terms(mm, c, s, w);
+    const MassTerms& tj = t[j];
+    m00 += m;
+    m01 += m * tj.b;
+    m11 += m * (mm.x * mm.x + mm.zeta * mm.zeta);
+    hz += m * (tj.az + g);
+    hp += m * (tj.a * tj.ax + tj.b * (tj.az + g));
+    if constexpr (kPartials) {
+      dm01_dphi += -m * tj.a;
+      // d h / d phi: dh_z = -m alpha_x, dh_phi = -m g a.
+      dr_state(0, 1) -= -m * tj.ax;
+      dr_state(1, 1) -= -m * g * tj.a;
+      // d h / d phidot: dh_z = m (2 vb - 2 w a), dh_phi = 2 m (a va + b vb).
+      dr_state(0, 3) -= m * (2.0 * tj.vb - 2.0 * w * tj.a);
+      dr_state(1, 3) -= 2.0 * m * (tj.a * tj.va + tj.b * tj.vb);
+      // d h / d (x, xd, xdd) of this mass.
+      dr_mass[j].setZero();
+      dr_mass[j](0, 0) = -(m * w * w * s);
+      dr_mass[j](1, 0) = -(m * (-s * tj.ax - c * (tj.az + g) - w * w * mm.zeta));
+      dr_mass[j](0, 1) = -(-2.0 * m * w * c);
+      dr_mass[j](1, 1) = -(2.0 * m * w * mm.x);
+      dr_mass[j](0, 2) = -(-m * s);
+      dr_mass[j](1, 2) = -(m * mm.zeta);
+    }
+  }
+
+  // Contacts (eq. (3), (6)).
+  const double k = p_.contact_stiffness, dc = p_.contact_damping;
+  double r0 = -hz, r1 = -hp, total = 0.0;
+  Eigen::Matrix<double, 1, 4> dtotal_state = Eigen::Matrix<double, 1, 4>::Zero();
+  Eigen::Matrix<double, 1, 3> dtotal_mass[3];
+  for (auto& v : dtotal_mass) v.setZero();
+  ContactState cs;
+  for (int i = 0; i < 2; ++i) {
+    const MassTerms& tf = t[1 + i];
+    const double dz = st[0] + tf.a;
+    const double dzd = zd + tf.va + w * tf.b;
+    const double force = -k * (dz - p_.contact_rest_length) - dc * dzd;
+    if (force <= 0.0) continue;
+    cs.active[i] = true;
+    cs.force[i] = force;
+    total += force;
+    r0 += force;
+    r1 += force * tf.b;
+    if constexpr (kPartials) {
+      // d lambda / d[z, phi, zdot, phidot] and / d(x, xd, xdd) of this foot.
+      const Eigen::Matrix<double, 1, 4> dl(-k, -k * tf.b - dc * (tf.vb - w * tf.a), -dc, -dc * tf.b);
+      const Eigen::Matrix<double, 1, 3> dlm(k * s + dc * w * c, dc * s, 0.0);
+      dr_state.row(0) += dl;
+      dr_state.row(1) += tf.b * dl;
+      dr_state(1, 1) += force * (-tf.a);  // d b / d phi = -a
+      dr_mass[1 + i].row(0) += dlm;
+      dr_mass[1 + i].row(1) += tf.b * dlm;
+      dr_mass[1 + i](1, 0) += force * (-c);  // d b / d x = -c
+      dtotal_state += dl;
+      dtotal_mass[1 + i] += dlm;
+    }
+  }
+
+  // Local stabilization torque, saturated at the finite foot's limit.
+  const double raw = -p_.stabilization_kp * phi - p_.stabilization_kd * w;
+  const double limit = p_.stabilization_lever * total;
+  double torque = raw;
+  if (std::abs(raw) > limit) {
+    const double sign = raw > 0.0 ? 1.0 : -1.0;
+    torque = sign * limit;
+    cs.saturated = true;
+    if constexpr (kPartials) {
+      dr_state.row(1) += sign * p_.stabilization_lever * dtotal_state;
+      for (int j = 0; j < 3; ++j) dr_mass[j].row(1) += sign * p_.stabilization_lever * dtotal_mass[j];
+    }
+  } else if constexpr (kPartials) {
+    dr_state(1, 1) += -p_.stabilization_kp;
+    dr_state(1, 3) += -p_.stabilization_kd;
+  }
+  cs.stabilization_torque = torque;
+  r1 += torque + in.external_torque;
+
+  const double det = m00 * m11 - m01 * m01;
+  const double i00 = m11 / det, i01 = -m01 / det, i11 = m00 / det;
+  const Eigen::Vector2d qdd(i00 * r0 + i01 * r1, i01 * r0 + i11 * r1);
+  if (contacts) *contacts = cs;
+  if constexpr (kPartials) {
+    Eigen::Matrix2d inv;
+    inv << i00, i01, i01, i11;
+    // d qdd = M^-1 (dr - dM qdd).
+    Eigen::Matrix<double, 2, 4> rhs = dr_state;
+    rhs(0, 1) -= dm01_dphi * qdd[1];
+    rhs(1, 1) -= dm01_dphi * qdd[0];
+    d->state = inv * rhs;
+    for (int j = 0; j < 3; ++j) {
+      Eigen::Matrix<double, 2, 3> r = dr_mass[j];
+      // dM / dx_j = m_j [[0, -c], [-c, 2 x_j]].
+      const double m = mass[j];
+      r(0, 0) -= -m * c * qdd[1];
+      r(1, 0) -= -m * c * qdd[0] + 2.0 * m * motion[j]->x * qdd[1];
+      d->mass[j] = inv * r;
+    }
+    d->torque = inv.col(1);
+  }
+  return qdd;
+}
+
+Eigen::Vector2d PredictionModel::com_error(const Eigen::Vector4d& st, const ModelInputs& in) const {
+  const double phi = st[1], w = st[3];
+  const double c = std::cos(phi), s = std::sin(phi);
+  const MassMotion* motion[3] = {&in.body, &in.feet[0], &in.feet[1]};
+  const double mass[3] = {p_.body_mass, p_.foot_mass, p_.foot_mass};
+  double dx = 0.0, dv = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    const MassMotion& m = *motion[j];
+    // p_x = x c + zeta s; its rate xd c + zetad s + w (-x s + zeta c).
+    dx += mass[j] * (m.x * c + m.zeta * s - m.x);
+    dv += mass[j] * (m.xd * c + m.zetad * s + w * (-m.x * s + m.zeta * c) - m.xd);
+  }
+  return Eigen::Vector2d(dx, dv) / total_mass();
+}
+
+template Eigen::Vector2d PredictionModel::evaluate<true>(const Eigen::Vector4d&, const ModelInputs&,
+                                                         ModelPartials*, ContactState*) const;
+template Eigen::Vector2d PredictionModel::evaluate<false>(const Eigen::Vector4d&, const ModelInputs&,
+                                                          ModelPartials*, ContactState*) const;
+
+}  // namespace lola::mpc_stabilizer

@@ -1,0 +1,183 @@
+// The MPC of one direction: the discrete-adjoint gradient against central finite
+// differences (with contact switches in the horizon), and the solver's guarantees.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "lola/mpc_stabilizer/mpc_solver.hpp"
+#include "mpc_test_support.hpp"
+
+namespace lola::mpc_stabilizer {
+namespace {
+
+constexpr int kSteps = 267;  // 0.8 s of 3 ms
+
+State pushed_state(const ModelParameters& p, double phi = 0.03, double phid = 0.15) {
+  State x = State::Zero();
+  x[0] = test::static_z(p);
+  x[1] = phi;
+  x[3] = phid;
+  return x;
+}
+
+// The model's branch at every grid point of the last forward pass.
+std::vector<int> branches(const MpcSolver& solver, const Horizon& h, const std::vector<double>& u, double p) {
+  std::vector<int> out;
+  for (int k = 0; k < h.steps; ++k) {
+    ContactState c;
+    solver.model().acceleration(solver.trajectory()[static_cast<std::size_t>(k)].head<4>(),
+                                solver.applied_inputs(h, k, u[static_cast<std::size_t>(k)], p), &c);
+    out.push_back((c.active[0] ? 1 : 0) + (c.active[1] ? 2 : 0) + (c.saturated ? 4 : 0));
+  }
+  return out;
+}
+
+TEST(MpcSolver, AdjointGradientMatchesCentralDifferencesAcrossContactSwitches) {
+  const ModelParameters p = test::test_model();
+  MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int checked = 0, skipped = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    test::StepInPlace gait;
+    gait.x0 = trial % 2 ? 0.1 : 0.0;  // lateral (feet apart) and sagittal
+    gait.x1 = trial % 2 ? -0.1 : 0.0;
+    gait.sway = 0.02 * uni(rng);
+    const Horizon h = gait.make(0.05 * trial, kSteps, pushed_state(p, 0.02 * uni(rng), 0.2 * uni(rng)));
+    std::vector<double> u(kSteps);
+    for (double& v : u) v = uni(rng);
+    const double param = 0.05 * uni(rng);
+    std::vector<double> g(kSteps);
+    double g_p = 0.0;
+    solver.gradient(h, u.data(), param, g.data(), g_p);
+    const std::vector<int> base = branches(solver, h, u, param);
+    int switches = 0;
+    for (std::size_t k = 1; k < base.size(); ++k) switches += base[k] != base[k - 1];
+    EXPECT_GT(switches, 0) << "the horizon should switch contacts";
+    double g_max = 0.0;
+    for (double v : g) g_max = std::max(g_max, std::abs(v));
+    const double eps = 1e-6;
+    for (int k = 0; k < kSteps; k += 3) {
+      std::vector<double> up = u, um = u;
+      up[static_cast<std::size_t>(k)] += eps;
+      um[static_cast<std::size_t>(k)] -= eps;
+      const double jp = solver.cost(h, up.data(), param);
+      const bool same_p = branches(solver, h, up, param) == base;
+      const double jm = solver.cost(h, um.data(), param);
+      const bool same_m = branches(solver, h, um, param) == base;
+      if (!same_p || !same_m) {
+        ++skipped;
+        continue;
+      }
+      const double fd = (jp - jm) / (2.0 * eps);
+      EXPECT_LT(std::abs(fd - g[static_cast<std::size_t>(k)]) / std::max(g_max, 1e-12), 1e-6)
+          << "u_" << k << ": adjoint " << g[static_cast<std::size_t>(k)] << " fd " << fd;
+      ++checked;
+    }
+    const double jp = solver.cost(h, u.data(), param + eps);
+    const bool same_p = branches(solver, h, u, param + eps) == base;
+    const double jm = solver.cost(h, u.data(), param - eps);
+    const bool same_m = branches(solver, h, u, param - eps) == base;
+    if (same_p && same_m) {
+      const double fd = (jp - jm) / (2.0 * eps);
+      EXPECT_LT(std::abs(fd - g_p) / std::max(std::abs(fd), 1e-9), 1e-6) << "Delta L: adjoint " << g_p << " fd " << fd;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 4 * 80);
+  EXPECT_LT(skipped, checked / 10);
+}
+
+TEST(MpcSolver, CostNeverIncreasesAndBoundsHold) {
+  const ModelParameters p = test::test_model();
+  SolverConfig config;
+  config.u_max = 2.0;
+  MpcSolver solver(p, CostWeights{}, config, 512);
+  test::StepInPlace gait;
+  Horizon h = gait.make(0.0, kSteps, pushed_state(p, 0.06, 0.4));  // a hard push
+  h.parameter_min = -0.05;
+  h.parameter_max = 0.05;
+  std::vector<double> u(kSteps, 0.0);
+  double param = 0.0;
+  double previous = solver.cost(h, u.data(), param);
+  for (int it = 0; it < 30; ++it) {
+    const SolveStats stats = solver.solve(h, u.data(), param, 1);
+    EXPECT_LE(stats.final_cost, stats.initial_cost);
+    EXPECT_LE(stats.final_cost, previous + 1e-12 * std::abs(previous));
+    previous = stats.final_cost;
+    for (double v : u) {
+      EXPECT_LE(v, config.u_max);
+      EXPECT_GE(v, -config.u_max);
+    }
+    EXPECT_LE(param, h.parameter_max);
+    EXPECT_GE(param, h.parameter_min);
+  }
+  // The push is large: the step bound and the acceleration bound are reached.
+  EXPECT_DOUBLE_EQ(param, h.parameter_max);
+  EXPECT_GT(*std::max_element(u.begin(), u.end()), 0.99 * config.u_max);
+}
+
+TEST(MpcSolver, AStepForwardReducesTheCostOfAForwardPush) {
+  const ModelParameters p = test::test_model();
+  MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
+  const Horizon h = test::StepInPlace{}.make(0.0, kSteps, pushed_state(p));
+  std::vector<double> u(kSteps, 0.0);
+  double param = 0.0;
+  const SolveStats stats = solver.solve(h, u.data(), param, 10);
+  EXPECT_LT(stats.final_cost, 0.8 * stats.initial_cost);
+  EXPECT_GT(param, 0.0);  // pushed forward: step forward
+  EXPECT_EQ(stats.iterations, 10);
+}
+
+TEST(MpcSolver, WarmStartBeatsColdStartAfterTheSameIterations) {
+  const ModelParameters p = test::test_model();
+  MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
+  const test::StepInPlace gait;
+  // First solve at t = 0, then the next one 20 ms later from the state the model reaches.
+  const Horizon h0 = gait.make(0.0, kSteps, pushed_state(p));
+  std::vector<double> u0(kSteps, 0.0);
+  double p0 = 0.0;
+  solver.solve(h0, u0.data(), p0, 20);
+  solver.cost(h0, u0.data(), p0);
+  const int shift = 7;  // 21 ms of 3 ms steps
+  const Horizon h1 = gait.make(shift * 0.003, kSteps, solver.trajectory()[shift]);
+  std::vector<double> warm(kSteps, 0.0), cold(kSteps, 0.0);
+  for (int k = 0; k + shift < kSteps; ++k) warm[static_cast<std::size_t>(k)] = u0[static_cast<std::size_t>(k + shift)];
+  double p_warm = p0, p_cold = 0.0;
+  const SolveStats sw = solver.solve(h1, warm.data(), p_warm, 3);
+  const SolveStats sc = solver.solve(h1, cold.data(), p_cold, 3);
+  EXPECT_LT(sw.final_cost, sc.final_cost);
+}
+
+TEST(MpcSolver, ConvergesWithoutContactSwitches) {
+  const ModelParameters p = test::test_model();
+  SolverConfig config;
+  config.relative_tolerance = 0.0;
+  MpcSolver solver(p, CostWeights{}, config, 512);
+  test::StepInPlace gait;
+  gait.step = false;  // both feet stay on the ground; a small lean, T_s not saturated
+  gait.x0 = 0.1;
+  gait.x1 = -0.1;
+  const Horizon h = gait.make(0.0, kSteps, pushed_state(p, 0.005, 0.02));
+  std::vector<double> u(kSteps, 0.0);
+  double param = 0.0;
+  const SolveStats stats = solver.solve(h, u.data(), param, 200);
+  std::vector<double> g(kSteps);
+  double g_p = 0.0;
+  solver.gradient(h, u.data(), param, g.data(), g_p);
+  double norm2 = 0.0;
+  for (double v : g) norm2 += v * v / h.step_s;
+  EXPECT_LT(std::sqrt(norm2), 1e-4 * stats.initial_gradient_norm)
+      << "after " << stats.iterations << " iterations";
+}
+
+TEST(MpcSolver, RejectsAHorizonBeyondItsCapacity) {
+  MpcSolver solver(test::test_model(), CostWeights{}, SolverConfig{}, 100);
+  const Horizon h = test::StepInPlace{}.make(0.0, 200, State::Zero());
+  std::vector<double> u(200, 0.0);
+  EXPECT_THROW(solver.cost(h, u.data(), 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lola::mpc_stabilizer
