@@ -1,0 +1,67 @@
+// From the walking pattern w_id (world frame) to the prediction model's inputs (T frame, one
+// direction), and the horizon of one MPC solve. Shared by the mpc_stabilizer and the
+// observer, so both see the same model.
+//
+// T frame (DESIGN.md section 6): origin on the ground (z = 0) under the planned CoM at the
+// horizon start, x along the stance foot's heading `yaw`. Direction kSagittal uses the
+// frame's x axis, kLateral its y axis (to the left). A world vector v has the coordinate
+// axis(d) . v in direction d.
+//
+// Masses: the model's body point is placed so that the three masses have the plan's CoM:
+//   r_body = (M c - m_f (r_foot0 + r_foot1)) / m_b,   M = m_b + 2 m_f,
+// with r_foot the sole centres (the plan's feet plus the executed offsets). Heights are the
+// world z (the ground at 0).
+//
+// Inclination: the world inclination [about x, about y] (lola/model/inclination.hpp) leans
+// the body's top towards the world direction (theta_y, -theta_x); its component along
+// axis(d) is the model's phi of direction d (positive: falling towards +axis).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+
+#include "lola/mpc_stabilizer/mpc_solver.hpp"
+#include "lola/pattern/walking_pattern.hpp"
+
+namespace lola::mpc_stabilizer {
+
+enum class Direction : int { kSagittal = 0, kLateral = 1 };
+inline constexpr int direction_index(Direction d) { return static_cast<int>(d); }
+
+struct TFrame {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // world xy [m]
+  double yaw = 0.0;                                  // heading of x [rad]
+  Eigen::Vector2d axis(Direction d) const {
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    return d == Direction::kSagittal ? Eigen::Vector2d(c, s) : Eigen::Vector2d(-s, c);
+  }
+  /// A world vector (xy) from its T-frame coordinates [sagittal, lateral].
+  Eigen::Vector2d to_world(const Eigen::Vector2d& t) const {
+    return t[0] * axis(Direction::kSagittal) + t[1] * axis(Direction::kLateral);
+  }
+  Eigen::Vector2d to_frame(const Eigen::Vector2d& world) const {
+    return {axis(Direction::kSagittal).dot(world), axis(Direction::kLateral).dot(world)};
+  }
+};
+
+/// phi of direction d from the world inclination [about x, about y] [rad].
+inline double direction_inclination(const Eigen::Vector2d& inclination, const TFrame& frame, Direction d) {
+  return frame.axis(d).dot(Eigen::Vector2d(inclination[1], -inclination[0]));
+}
+
+/// The model's masses (from the robot model: M total, m_f one foot).
+struct MassSplit {
+  double total = 60.0;  // M [kg]
+  double foot = 3.0;    // m_f [kg]
+  double body() const { return total - 2.0 * foot; }
+};
+
+/// The model inputs of direction d at one instant of the plan, the feet moved by
+/// `foot_offsets` (world, [left, right], constant: no velocity). Foot i of the model is
+/// pattern::Foot i (0 left, 1 right).
+ModelInputs model_inputs(const pattern::PatternSample& sample, const TFrame& frame, Direction d,
+                         const MassSplit& masses,
+                         const std::array<Eigen::Vector3d, 2>& foot_offsets);
+
+}  // namespace lola::mpc_stabilizer

@@ -1,0 +1,40 @@
+#include "lola/mpc_stabilizer/horizon_builder.hpp"
+
+namespace lola::mpc_stabilizer {
+
+ModelInputs model_inputs(const pattern::PatternSample& sample, const TFrame& frame, Direction d,
+                         const MassSplit& masses,
+                         const std::array<Eigen::Vector3d, 2>& foot_offsets) {
+  const Eigen::Vector2d axis = frame.axis(d);
+  const auto horizontal = [&](const Eigen::Vector3d& v) { return axis.dot(v.head<2>()); };
+  ModelInputs in;
+  Eigen::Vector3d foot_sum_p = Eigen::Vector3d::Zero(), foot_sum_v = Eigen::Vector3d::Zero(),
+                  foot_sum_a = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const pattern::FootSample& f = sample.feet[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d p = f.position + foot_offsets[static_cast<std::size_t>(i)];
+    MassMotion& m = in.feet[static_cast<std::size_t>(i)];
+    m.x = horizontal(p) - axis.dot(frame.origin);
+    m.xd = horizontal(f.velocity);
+    m.xdd = horizontal(f.acceleration);
+    m.zeta = p.z();
+    m.zetad = f.velocity.z();
+    m.zetadd = f.acceleration.z();
+    foot_sum_p += p;
+    foot_sum_v += f.velocity;
+    foot_sum_a += f.acceleration;
+  }
+  const double mb = masses.body(), mf = masses.foot, mt = masses.total;
+  const Eigen::Vector3d bp = (mt * sample.com_position - mf * foot_sum_p) / mb;
+  const Eigen::Vector3d bv = (mt * sample.com_velocity - mf * foot_sum_v) / mb;
+  const Eigen::Vector3d ba = (mt * sample.com_acceleration - mf * foot_sum_a) / mb;
+  in.body.x = horizontal(bp) - axis.dot(frame.origin);
+  in.body.xd = horizontal(bv);
+  in.body.xdd = horizontal(ba);
+  in.body.zeta = bp.z();
+  in.body.zetad = bv.z();
+  in.body.zetadd = ba.z();
+  return in;
+}
+
+}  // namespace lola::mpc_stabilizer
