@@ -6,7 +6,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(lola_mpc
   src/horizon_builder.cpp
   src/mpc_solver.cpp
+  src/predictive_stabilizer.cpp
   src/prediction_model.cpp)
 target_include_directories(lola_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lola_mpc PUBLIC Eigen3::Eigen lola_config lola_pattern)
 lola_target_warnings(lola_mpc)
+
+# lola_mpc_stabilizer: the process (src/node.cpp; README.md lists its ports).
+add_executable(lola_mpc_stabilizer src/main.cpp src/node.cpp)
+target_link_libraries(lola_mpc_stabilizer PRIVATE lola_mpc lola_model lola_device lola_bus)
+target_compile_definitions(lola_mpc_stabilizer PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lola_target_warnings(lola_mpc_stabilizer)

@@ -11,3 +11,4 @@ add_test(NAME sim_bench_smoke COMMAND sim_bench --benchmark_min_time=0.05
                                                 --benchmark_repetitions=1)
 set_tests_properties(sim_bench_smoke PROPERTIES LABELS bench TIMEOUT 120)
 add_subdirectory(ik)
+add_subdirectory(mpc)

@@ -1,0 +1,29 @@
+// Parameters of the lola_mpc_stabilizer process (config/mpc_stabilizer.yaml): the algorithm's
+// (PredictiveStabilizerConfig, at the top level of the file) and the node's own.
+#pragma once
+
+#include <string>
+
+#include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
+
+namespace lola::mpc_stabilizer {
+
+struct NodeConfig {
+  PredictiveStabilizerConfig algorithm;
+  std::string time_mode = "realtime";  // reader QoS: realtime (newest sample) | lockstep (all)
+  int period_ticks = 20;               // one solve per this many device ticks (the paper: 20 ms)
+  // The model's foot point mass is the subtree mass of this link (one leg below the knee)
+  // and M the model's total mass: both from the robot files, not copied numbers.
+  std::string foot_mass_link = "l_shank";
+  double estimate_stale_s = 0.005;     // an older estimate: use the hal's phi_m instead [s]
+  template <class V>
+  void visit(V& v) {
+    algorithm.visit(v);
+    v.choice("time_mode", time_mode, {"realtime", "lockstep"}, "reader QoS (DESIGN.md section 4)");
+    v.field("period_ticks", period_ticks, "solve period [ticks]", config::Range{1, 1000});
+    v.field("foot_mass_link", foot_mass_link, "link whose subtree is the model's foot mass");
+    v.field("estimate_stale_s", estimate_stale_s, "[s]", config::Range{0.0, 1.0});
+  }
+};
+
+}  // namespace lola::mpc_stabilizer

@@ -1,0 +1,154 @@
+// The predictive stabilizer of the paper (section IV-D) for both directions: what the
+// mpc_stabilizer process runs every 20 ms, without DDS.
+//
+// One solve (solve()):
+//  1. The result applies from apply_tick = tick + apply_delay_ticks (DESIGN.md section 4):
+//     the measured/estimated state of `tick` is propagated there by the model (1 ms Euler)
+//     with the modification being executed (the previous u).
+//  2. T frame at apply_tick: origin under the planned CoM, x along the stance foot's heading.
+//  3. The step to modify: the one in the air, or in double support the next to lift off
+//     (pattern sample.footstep). A new step (another Footstep.index than the last solve's)
+//     starts with Delta L^0 from the heuristic (21); otherwise the warm start is the last
+//     solution. Within freeze_before_touchdown_s of its touchdown Delta L is frozen.
+//  4. Per direction (sagittal, lateral): the horizon (horizon_builder.hpp) from the plan, the
+//     executed foot offsets and CoM modification; warm start u^0(tau) = u_prev(tau + elapsed)
+//     (eq. (20), tail 0); then by mode:
+//       off:        nothing (Gamma = 0, u = 0);
+//       heuristic:  Delta L = (21) from the prediction with u = 0, no u (the capture-point
+//                   style baseline);
+//       mpc:        Algorithm 1 (MpcSolver::solve) over u and Delta L.
+//  5. Gamma: Delta L, and from the predicted state at the touchdown the swing foot rotation
+//     Delta c (against the predicted inclination) and height Delta z (the contact point meets
+//     the ground for the predicted inclination), each with a gain and a limit.
+// Step bounds P: sagittal +-max_step_offset; lateral outward max_step_offset, inward
+// max_step_inward (the feet never cross).
+// Frames: Delta L, u and Delta c are in the T frame (frame_yaw); the executed modification and
+// the foot offsets the input carries are in the world.
+// No allocation in solve() after construction.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lola/config/config.hpp"
+#include "lola/mpc_stabilizer/horizon_builder.hpp"
+#include "lola/mpc_stabilizer/mpc_solver.hpp"
+#include "lola/pattern/walking_pattern.hpp"
+
+namespace lola::mpc_stabilizer {
+
+enum class StabilizerMode : uint8_t { kOff = 0, kHeuristic = 1, kMpc = 2 };  // as the IDL's MODE_*
+/// "off", "heuristic", "mpc"; parse returns false for anything else.
+const char* mode_name(StabilizerMode m);
+bool parse_mode(const std::string& text, StabilizerMode& out);
+
+/// config/mpc_stabilizer.yaml (the algorithm's part).
+struct PredictiveStabilizerConfig {
+  std::string mode = "mpc";            // off | heuristic | mpc
+  double horizon_s = 0.8;              // T_opt [s] (one step time; Fig. 7: 0.72, 0.96)
+  double euler_step_s = 0.003;         // h [s]
+  int apply_delay_ticks = 4;           // L: the result applies at tick + L [ticks]
+  double heuristic_gain = 0.6;         // k_1 of (21) [-]
+  double freeze_before_touchdown_s = 0.1;  // Delta L frozen this close to the touchdown [s]
+  double max_step_offset = 0.15;       // |Delta L| (sagittal; lateral outward) [m]
+  double max_step_inward = 0.03;       // lateral Delta L towards the stance foot [m]
+  double foot_rotation_gain = 1.0;     // Delta c = -gain * predicted inclination [-]
+  double max_foot_rotation = 0.08;     // [rad]
+  double foot_height_gain = 1.0;       // [-]
+  double max_foot_height = 0.02;       // |Delta z| [m]
+  bool predict_disturbance = false;    // keep the observer's disturbance torque over the horizon
+  ModelParameters sagittal;
+  ModelParameters lateral;
+  CostWeights weights;
+  SolverConfig solver;
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode, {"off", "heuristic", "mpc"}, "predictive stabilization mode");
+    v.field("horizon_s", horizon_s, "T_opt [s]", config::Range{0.05, 2.0});
+    v.field("euler_step_s", euler_step_s, "h [s]", config::Range{1e-4, 0.05});
+    v.field("apply_delay_ticks", apply_delay_ticks, "L [ticks]", config::Range{0, 100});
+    v.field("heuristic_gain", heuristic_gain, "k_1 of (21)", config::Range{0.0, 2.0});
+    v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 1.0});
+    v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 0.5});
+    v.field("max_step_inward", max_step_inward, "[m]", config::Range{0.0, 0.3});
+    v.field("foot_rotation_gain", foot_rotation_gain, "", config::Range{0.0, 5.0});
+    v.field("max_foot_rotation", max_foot_rotation, "[rad]", config::Range{0.0, 0.5});
+    v.field("foot_height_gain", foot_height_gain, "", config::Range{0.0, 5.0});
+    v.field("max_foot_height", max_foot_height, "[m]", config::Range{0.0, 0.1});
+    v.field("predict_disturbance", predict_disturbance, "use the estimated disturbance torque");
+    v.section("sagittal", sagittal, "prediction model, x direction");
+    v.section("lateral", lateral, "prediction model, y direction");
+    v.section("weights", weights, "cost (2)");
+    v.section("solver", solver, "conjugate gradient");
+  }
+};
+
+/// The state one solve starts from, at `tick`.
+struct StabilizerInput {
+  uint64_t tick = 0;
+  Eigen::Vector2d inclination = Eigen::Vector2d::Zero();       // world [about x, about y] [rad]
+  Eigen::Vector2d inclination_rate = Eigen::Vector2d::Zero();  // [rad/s]
+  std::array<double, 2> z{0.0, 0.0};        // per direction [m]; NaN: the static compression
+  std::array<double, 2> zd{0.0, 0.0};       // [m/s]
+  std::array<double, 2> disturbance{0.0, 0.0};  // torque per direction [N m]
+  Eigen::Vector2d com_offset = Eigen::Vector2d::Zero();    // executed Delta x_com, world [m]
+  Eigen::Vector2d com_velocity_offset = Eigen::Vector2d::Zero();  // [m/s]
+  std::array<Eigen::Vector3d, 2> foot_offsets{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+};
+
+/// One solve's output (the StabilizerOutput message without the header).
+struct StabilizerResult {
+  bool valid = false;
+  uint64_t tick = 0, apply_tick = 0;
+  uint32_t plan_revision = 0;
+  uint32_t step_index = 0;
+  bool has_step = false;
+  StabilizerMode mode = StabilizerMode::kOff;
+  double frame_yaw = 0.0;
+  Eigen::Vector2d step_offset = Eigen::Vector2d::Zero();    // Delta L, T frame [m]
+  Eigen::Vector2d foot_rotation = Eigen::Vector2d::Zero();  // Delta c [about T x, about T y] [rad]
+  double foot_height = 0.0;                                 // Delta z [m]
+  double u_step_s = 0.003;
+  std::array<std::vector<double>, 2> u;  // per direction, N values [m/s^2]
+  std::array<SolveStats, 2> stats;
+};
+
+class PredictiveStabilizer {
+ public:
+  /// Throws std::invalid_argument for a bad mode or horizon.
+  PredictiveStabilizer(const PredictiveStabilizerConfig& config, const MassSplit& masses);
+
+  /// One solve from `input` on `plan` (module comment). Returns the result (also kept).
+  const StabilizerResult& solve(const StabilizerInput& input, const pattern::WalkingPattern& plan);
+
+  /// Forgets the warm start (after a gap, a plan reset, a mode change).
+  void reset();
+  void set_mode(StabilizerMode m) { mode_ = m; }
+  StabilizerMode mode() const { return mode_; }
+  const StabilizerResult& result() const { return result_; }
+  /// The horizon and the predicted trajectory of direction d of the last solve.
+  const Horizon& horizon(Direction d) const { return horizons_[static_cast<std::size_t>(direction_index(d))]; }
+  const std::vector<State>& prediction(Direction d) const {
+    return solvers_[static_cast<std::size_t>(direction_index(d))].trajectory();
+  }
+  const PredictiveStabilizerConfig& config() const { return config_; }
+  int steps() const { return steps_; }
+
+ private:
+  double u_at(int d, uint64_t tick) const;
+
+  PredictiveStabilizerConfig config_;
+  MassSplit masses_;
+  StabilizerMode mode_;
+  int steps_;
+  std::array<MpcSolver, 2> solvers_;
+  std::array<Horizon, 2> horizons_;
+  StabilizerResult result_;
+  StabilizerResult previous_;
+  pattern::PatternSample sample_;
+};
+
+}  // namespace lola::mpc_stabilizer

@@ -1,0 +1,204 @@
+// mpc_stabilizer: the predictive stabilizer (paper section IV, DESIGN.md section 6) every
+// period_ticks device ticks.
+//
+// Ports (QoS from components/bus/include/lola/bus/topics.hpp):
+//   in   rt/lola/sensors               SensorState           hal, 1 kHz: phi_m, phidot_m; every
+//                                                            period_ticks-th tick starts a solve
+//   in   rt/lola/plan                  WalkingPlan           w_id (PlanFollower at the apply tick)
+//   in   rt/lola/control/modification  ExecutedModification  executed Delta x_com, foot offsets
+//   out  rt/lola/stabilizer            StabilizerOutput      Gamma, u_x, u_y for apply_tick = tick + L
+//   out  rt/lola/health                Health                state, counters, solve time
+// A solve runs on the receive thread of the sensor sample that starts it (ticks divisible by
+// period_ticks), so in lockstep the output of tick k depends only on the inputs up to k.
+// The observer's rt/lola/estimate is not read yet: the state is the hal's phi_m, phidot_m
+// with z at the static compression.
+#include "node.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "lola/bus/endpoints.hpp"
+#include "lola/bus/periodic.hpp"
+#include "lola/pattern/plan_follower.hpp"
+#include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
+#include "lola_msgs/msg/SensorStatePubSubTypes.h"
+#include "lola_msgs/msg/StabilizerOutputPubSubTypes.h"
+#include "lola_msgs/msg/WalkingPlanPubSubTypes.h"
+
+namespace lola::mpc_stabilizer {
+
+MassSplit mass_split(const model::Robot& robot, const std::string& foot_link) {
+  const auto& bodies = robot.model.bodies();
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies[b].name == foot_link) {
+      MassSplit m;
+      m.total = robot.model.total_mass();
+      m.foot = robot.model.subtree_mass(static_cast<model::BodyIndex>(b));
+      return m;
+    }
+  }
+  throw std::invalid_argument("foot_mass_link: no link '" + foot_link + "' in " + robot.model.source());
+}
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace valid = lola_msgs::msg::SensorState_Constants;
+
+class MpcStabilizerNode {
+ public:
+  MpcStabilizerNode(bus::NodeContext& ctx, const model::Robot& robot, const NodeConfig& config)
+      : ctx_(ctx),
+        config_(config),
+        stabilizer_(config.algorithm, mass_split(robot, config.foot_mass_link)),
+        output_(ctx.participant(), bus::topics::kStabilizer),
+        solves_(ctx.health().counter("solves")),
+        solve_us_max_(ctx.health().counter("solve_us_max")),
+        samples_without_plan_(ctx.health().counter("samples_without_plan")),
+        plans_refused_(ctx.health().counter("plans_refused")) {
+    message_.u_x().reserve(512);
+    message_.u_y().reserve(512);
+    const char* profile = config.time_mode == "lockstep" ? bus::profiles::kStream : bus::profiles::kStreamLatest;
+    plan_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>>(
+        ctx.participant(), bus::topics::kPlan, [this](const lola_msgs::msg::WalkingPlan& m) { on_plan(m); });
+    modification_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::ExecutedModificationPubSubType>>(
+        ctx.participant(), bus::topics::kModification,
+        [this](const lola_msgs::msg::ExecutedModification& m) { on_modification(m); });
+    sensors_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>>(
+        ctx.participant(), bus::topics::kSensors,
+        [this](const lola_msgs::msg::SensorState& m) { on_sensors(m); }, profile);
+    ctx.health().watch("sensors", sensors_in_->counters());
+    ctx.health().watch("plan", plan_in_->counters());
+    ctx.health().watch("stabilizer", output_.counters());
+  }
+
+  ~MpcStabilizerNode() {
+    sensors_in_.reset();
+    modification_in_.reset();
+    plan_in_.reset();
+  }
+
+  int run() {
+    ctx_.health().set_state(bus::HealthState::kStarting, "waiting for a plan and sensors");
+    while (!ready()) {
+      if (ctx_.shutdown().wait_for(5ms)) return 0;
+    }
+    ctx_.announce_ready();
+    while (!ctx_.shutdown().wait_for(100ms)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ctx_.health().set_state(bus::HealthState::kOk, std::string("mode ") + mode_name(stabilizer_.mode()));
+      ctx_.health().set_tick(last_tick_);
+    }
+    return 0;
+  }
+
+ private:
+  bool ready() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return plans_.has_plan() && sensors_in_->matched() > 0;
+  }
+
+  void on_plan(const lola_msgs::msg::WalkingPlan& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto offer = plans_.offer(m);
+    if (offer == pattern::PlanFollower::Offer::kRefused || offer == pattern::PlanFollower::Offer::kOverflow) {
+      ++plans_refused_;
+      log::warn("plan revision ", m.revision(), " refused: ", plans_.problem());
+    }
+  }
+
+  void on_modification(const lola_msgs::msg::ExecutedModification& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto& o = m.foot_offsets();
+    Eigen::Vector2d com(m.com_offset()[0], m.com_offset()[1]);
+    Eigen::Vector2d rate(m.com_velocity_offset()[0], m.com_velocity_offset()[1]);
+    std::array<Eigen::Vector3d, 2> feet{Eigen::Vector3d(o[0], o[1], o[2]), Eigen::Vector3d(o[3], o[4], o[5])};
+    if (!com.allFinite() || !rate.allFinite() || !feet[0].allFinite() || !feet[1].allFinite()) {
+      log::warn("control/modification of tick ", m.tick(), ": non-finite offsets, ignored");
+      return;
+    }
+    input_.com_offset = com;
+    input_.com_velocity_offset = rate;
+    input_.foot_offsets = feet;
+  }
+
+  void on_sensors(const lola_msgs::msg::SensorState& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const uint64_t tick = m.tick();
+    if (tick % static_cast<uint64_t>(config_.period_ticks) != 0 || (solved_once_ && tick <= last_tick_)) return;
+    if ((m.valid() & valid::VALID_IMU) == 0) return;
+    const Eigen::Vector2d incl(m.inclination()[0], m.inclination()[1]);
+    const Eigen::Vector2d rate(m.inclination_rate()[0], m.inclination_rate()[1]);
+    if (!incl.allFinite() || !rate.allFinite()) return;
+    plans_.advance(tick + static_cast<uint64_t>(config_.algorithm.apply_delay_ticks));
+    if (!plans_.has_plan()) {
+      ++samples_without_plan_;
+      return;
+    }
+    input_.tick = tick;
+    input_.inclination = incl;
+    input_.inclination_rate = rate;
+    input_.z = {NAN, NAN};
+    input_.zd = {0.0, 0.0};
+    const int64_t begin = bus::monotonic_ns();
+    const StabilizerResult& r = stabilizer_.solve(input_, plans_.active());
+    const double solve_ms = static_cast<double>(bus::monotonic_ns() - begin) * 1e-6;
+    publish(r, m.stamp_ns(), solve_ms);
+    ++solves_;
+    const auto us = static_cast<int64_t>(solve_ms * 1e3);
+    if (us > solve_us_max_.load()) solve_us_max_.store(us);
+    last_tick_ = tick;
+    solved_once_ = true;
+  }
+
+  void publish(const StabilizerResult& r, int64_t stamp_ns, double solve_ms) {
+    message_.tick(r.tick);
+    message_.stamp_ns(stamp_ns);
+    message_.apply_tick(r.apply_tick);
+    message_.plan_revision(r.plan_revision);
+    message_.step_index(r.step_index);
+    message_.mode(static_cast<uint8_t>(r.mode));
+    message_.frame_yaw(r.frame_yaw);
+    message_.step_offset() = {r.step_offset[0], r.step_offset[1]};
+    message_.foot_rotation() = {r.foot_rotation[0], r.foot_rotation[1]};
+    message_.foot_height(r.foot_height);
+    message_.u_step_s(r.u_step_s);
+    const bool with_u = r.mode == StabilizerMode::kMpc;
+    message_.u_x().assign(r.u[0].begin(), with_u ? r.u[0].end() : r.u[0].begin());
+    message_.u_y().assign(r.u[1].begin(), with_u ? r.u[1].end() : r.u[1].begin());
+    message_.cost() = {r.stats[0].final_cost, r.stats[1].final_cost};
+    message_.iterations() = {static_cast<uint32_t>(r.stats[0].iterations), static_cast<uint32_t>(r.stats[1].iterations)};
+    message_.solve_time_ms(solve_ms);
+    output_.publish(message_);
+  }
+
+  bus::NodeContext& ctx_;
+  const NodeConfig& config_;
+  std::mutex mutex_;
+  PredictiveStabilizer stabilizer_;
+  pattern::PlanFollower plans_;
+  StabilizerInput input_;
+  bus::Writer<lola_msgs::msg::StabilizerOutputPubSubType> output_;
+  std::atomic<int64_t>& solves_;
+  std::atomic<int64_t>& solve_us_max_;
+  std::atomic<int64_t>& samples_without_plan_;
+  std::atomic<int64_t>& plans_refused_;
+  lola_msgs::msg::StabilizerOutput message_{};
+  uint64_t last_tick_ = 0;
+  bool solved_once_ = false;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::ExecutedModificationPubSubType>> modification_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>> sensors_in_;
+};
+
+}  // namespace
+
+int run_mpc_stabilizer_node(bus::NodeContext& ctx, const model::Robot& robot, const NodeConfig& config) {
+  MpcStabilizerNode node(ctx, robot, config);
+  return node.run();
+}
+
+}  // namespace lola::mpc_stabilizer

@@ -1,0 +1,274 @@
+#include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace lola::mpc_stabilizer {
+namespace {
+
+constexpr Direction kDirections[2] = {Direction::kSagittal, Direction::kLateral};
+
+void quintic_blend(double t, double t_begin, double t_end, double& s, double& sd, double& sdd) {
+  if (t_end <= t_begin || t >= t_end) {
+    s = t >= t_end ? 1.0 : 0.0;
+    sd = sdd = 0.0;
+    return;
+  }
+  if (t <= t_begin) {
+    s = sd = sdd = 0.0;
+    return;
+  }
+  const double T = t_end - t_begin, x = (t - t_begin) / T;
+  s = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+  sd = 30.0 * x * x * (1.0 - x) * (1.0 - x) / T;
+  sdd = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x * x) / (T * T);
+}
+
+// The model's masses are the robot's (MassSplit), whatever the config's model sections say.
+PredictiveStabilizerConfig with_masses(PredictiveStabilizerConfig c, const MassSplit& m) {
+  for (ModelParameters* p : {&c.sagittal, &c.lateral}) {
+    p->body_mass = m.body();
+    p->foot_mass = m.foot;
+  }
+  return c;
+}
+
+int horizon_steps(const PredictiveStabilizerConfig& c) {
+  const int n = static_cast<int>(std::lround(c.horizon_s / c.euler_step_s));
+  if (n < 1 || n > 2000)
+    throw std::invalid_argument("mpc_stabilizer: horizon_s / euler_step_s = " + std::to_string(n) +
+                                " steps (1..2000)");
+  return n;
+}
+
+}  // namespace
+
+const char* mode_name(StabilizerMode m) {
+  switch (m) {
+    case StabilizerMode::kOff: return "off";
+    case StabilizerMode::kHeuristic: return "heuristic";
+    case StabilizerMode::kMpc: return "mpc";
+  }
+  return "?";
+}
+
+bool parse_mode(const std::string& text, StabilizerMode& out) {
+  if (text == "off") out = StabilizerMode::kOff;
+  else if (text == "heuristic") out = StabilizerMode::kHeuristic;
+  else if (text == "mpc") out = StabilizerMode::kMpc;
+  else return false;
+  return true;
+}
+
+PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& config,
+                                           const MassSplit& masses)
+    : config_(with_masses(config, masses)),
+      masses_(masses),
+      mode_(StabilizerMode::kOff),
+      steps_(horizon_steps(config)),
+      solvers_{{MpcSolver(config_.sagittal, config_.weights, config_.solver, steps_),
+                MpcSolver(config_.lateral, config_.weights, config_.solver, steps_)}} {
+  if (!(masses.foot >= 0.0 && masses.body() > 0.0))
+    throw std::invalid_argument("mpc_stabilizer: mass split M = " + std::to_string(masses.total) +
+                                " kg, m_f = " + std::to_string(masses.foot) + " kg leaves no body mass");
+  if (!parse_mode(config.mode, mode_))
+    throw std::invalid_argument("mpc_stabilizer: unknown mode '" + config.mode + "'");
+  for (Horizon& h : horizons_) {
+    h.reserve(steps_);
+    h.set_steps(steps_);
+    h.step_s = config.euler_step_s;
+  }
+  for (StabilizerResult* r : {&result_, &previous_}) {
+    r->u_step_s = config.euler_step_s;
+    for (auto& u : r->u) u.assign(static_cast<std::size_t>(steps_), 0.0);
+  }
+}
+
+void PredictiveStabilizer::reset() { previous_.valid = false; }
+
+double PredictiveStabilizer::u_at(int d, uint64_t tick) const {
+  if (!previous_.valid || previous_.mode != StabilizerMode::kMpc || tick < previous_.apply_tick) return 0.0;
+  const double t = static_cast<double>(tick - previous_.apply_tick) * pattern::kTickPeriodS;
+  const auto k = static_cast<std::size_t>(std::floor(t / previous_.u_step_s + 1e-9));
+  const std::vector<double>& u = previous_.u[static_cast<std::size_t>(d)];
+  return k < u.size() ? u[k] : 0.0;
+}
+
+const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
+                                                    const pattern::WalkingPattern& plan) {
+  StabilizerResult& r = result_;
+  const double h = config_.euler_step_s;
+  const double tick_s = pattern::kTickPeriodS;
+  r.valid = true;
+  r.mode = mode_;
+  r.tick = in.tick;
+  r.apply_tick = in.tick + static_cast<uint64_t>(config_.apply_delay_ticks);
+  r.plan_revision = plan.revision;
+  r.u_step_s = h;
+  const double t_apply = plan.time_of(r.apply_tick);
+  plan.evaluate(t_apply, sample_);
+
+  // T frame and the step to modify.
+  TFrame frame;
+  frame.origin = sample_.com_position.head<2>();
+  const pattern::Footstep* step = nullptr;
+  if (sample_.footstep >= 0 && sample_.footstep < static_cast<int>(plan.footsteps.size()))
+    step = &plan.footsteps[static_cast<std::size_t>(sample_.footstep)];
+  if (step && step->t_touchdown_s <= t_apply) step = nullptr;
+  if (step) {
+    frame.yaw = sample_.feet[static_cast<std::size_t>(pattern::foot_index(pattern::other_foot(step->side)))].yaw;
+  } else {
+    frame.yaw = 0.5 * (sample_.feet[0].yaw + sample_.feet[1].yaw);
+  }
+  r.frame_yaw = frame.yaw;
+  const int feet_on_ground = sample_.support == pattern::Support::kDouble ? 2 : 1;
+  r.has_step = step != nullptr;
+  r.step_index = step ? step->index : 0;
+  const bool same_step = step && previous_.valid && previous_.has_step && previous_.step_index == step->index;
+  r.step_offset.setZero();
+  r.foot_rotation.setZero();
+  r.foot_height = 0.0;
+  for (auto& u : r.u) std::fill(u.begin(), u.end(), 0.0);
+  r.stats = {};
+  if (mode_ == StabilizerMode::kOff) {
+    previous_ = r;
+    return r;
+  }
+
+  // The horizon's motion: one plan evaluation per grid point for both directions.
+  const int n = steps_;
+  for (int k = 0; k <= n; ++k) {
+    plan.evaluate(t_apply + k * h, sample_);
+    for (Direction d : kDirections) {
+      Horizon& H = horizons_[static_cast<std::size_t>(direction_index(d))];
+      ModelInputs& mi = H.motion[static_cast<std::size_t>(k)];
+      mi = model_inputs(sample_, frame, d, masses_, in.foot_offsets);
+      mi.external_torque = config_.predict_disturbance ? in.disturbance[static_cast<std::size_t>(direction_index(d))] : 0.0;
+    }
+  }
+  const double ratio = masses_.body() / masses_.total;  // Delta x_com = ratio * Delta x_b
+  const double time_constant = std::sqrt(std::max(plan.com_height_m, 0.1) / 9.81);
+  const double elapsed = previous_.valid ? static_cast<double>(r.apply_tick - std::min(r.apply_tick, previous_.apply_tick)) * tick_s : 0.0;
+  double foot_height = 0.0;
+  for (Direction d : kDirections) {
+    const int di = direction_index(d);
+    const std::size_t du = static_cast<std::size_t>(di);
+    Horizon& H = horizons_[du];
+    MpcSolver& solver = solvers_[du];
+    const PredictionModel& model = solver.model();
+    const Eigen::Vector2d axis = frame.axis(d);
+
+    // Initial state at `tick`, propagated to apply_tick with the executed modification.
+    State x;
+    const double phi = direction_inclination(in.inclination, frame, d);
+    const double phid = direction_inclination(in.inclination_rate, frame, d);
+    double z = in.z[du];
+    if (!std::isfinite(z)) {
+      z = model.parameters().contact_rest_length -
+          model.total_mass() * model.parameters().gravity / (feet_on_ground * model.parameters().contact_stiffness);
+    }
+    x << z, phi, std::isfinite(in.zd[du]) ? in.zd[du] : 0.0, phid, axis.dot(in.com_offset) / ratio,
+        axis.dot(in.com_velocity_offset) / ratio;
+    for (uint64_t tk = in.tick; tk < r.apply_tick; ++tk) {
+      plan.evaluate(plan.time_of(tk), sample_);
+      ModelInputs mi = model_inputs(sample_, frame, d, masses_, in.foot_offsets);
+      const double u = u_at(di, tk);
+      mi.body.x += x[4];
+      mi.body.xd += x[5];
+      mi.body.xdd += u;
+      const Eigen::Vector2d qdd = model.acceleration(x.head<4>(), mi);
+      x.head<2>() += tick_s * x.segment<2>(2);
+      x.segment<2>(2) += tick_s * qdd;
+      x[4] += tick_s * x[5];
+      x[5] += tick_s * u;
+    }
+    H.initial = x;
+
+    // The modified step: the foot's offset blends from where it is to p at the touchdown.
+    double p = 0.0;
+    std::fill(H.blend.begin(), H.blend.end(), 0.0);
+    std::fill(H.blend_rate.begin(), H.blend_rate.end(), 0.0);
+    std::fill(H.blend_acceleration.begin(), H.blend_acceleration.end(), 0.0);
+    int k1 = n;
+    if (step) {
+      const int side = pattern::foot_index(step->side);
+      H.modified_foot = side;
+      H.offset_start = axis.dot(in.foot_offsets[static_cast<std::size_t>(side)].head<2>());
+      const double t_begin = std::max(t_apply, step->t_liftoff_s);
+      for (int k = 0; k <= n; ++k)
+        quintic_blend(t_apply + k * h, t_begin, step->t_touchdown_s, H.blend[static_cast<std::size_t>(k)],
+                      H.blend_rate[static_cast<std::size_t>(k)], H.blend_acceleration[static_cast<std::size_t>(k)]);
+      const int td = static_cast<int>(std::lround((step->t_touchdown_s - t_apply) / h));
+      H.touchdown_step = td <= n ? td : -1;
+      k1 = std::min(td, n);
+      if (d == Direction::kSagittal) {
+        H.parameter_min = -config_.max_step_offset;
+        H.parameter_max = config_.max_step_offset;
+      } else if (step->side == pattern::Foot::kLeft) {  // lateral axis points left: outward +
+        H.parameter_min = -config_.max_step_inward;
+        H.parameter_max = config_.max_step_offset;
+      } else {
+        H.parameter_min = -config_.max_step_offset;
+        H.parameter_max = config_.max_step_inward;
+      }
+      if (step->t_touchdown_s - t_apply < config_.freeze_before_touchdown_s) {
+        const double frozen = same_step ? previous_.step_offset[di] : H.offset_start;
+        H.parameter_min = H.parameter_max = frozen;
+      }
+      p = same_step ? previous_.step_offset[di] : H.offset_start;
+    } else {
+      H.modified_foot = -1;
+      H.touchdown_step = -1;
+      H.offset_start = 0.0;
+      H.parameter_min = H.parameter_max = 0.0;
+    }
+
+    // Warm start (20): the previous u shifted by the elapsed time, the tail 0.
+    std::vector<double>& u = r.u[du];
+    if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
+      const std::vector<double>& up = previous_.u[du];
+      for (int k = 0; k < n; ++k) {
+        const auto j = static_cast<std::size_t>(std::floor((k * h + elapsed) / previous_.u_step_s + 1e-9));
+        u[static_cast<std::size_t>(k)] = j < up.size() ? up[j] : 0.0;
+      }
+    }
+
+    // Delta L^0 from the heuristic (21) on the prediction with the warm start.
+    const bool frozen = H.parameter_min == H.parameter_max;
+    if (step && !frozen && (mode_ == StabilizerMode::kHeuristic || !same_step)) {
+      solver.cost(H, u.data(), H.offset_start);
+      const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
+      const Eigen::Vector2d e = model.com_error(xt.head<4>(), solver.applied_inputs(H, k1, 0.0, H.offset_start));
+      const double dx = e[0] + ratio * xt[4], dv = e[1] + ratio * xt[5];
+      p = config_.heuristic_gain * (dx + time_constant * dv);
+    }
+    p = std::clamp(p, H.parameter_min, H.parameter_max);
+
+    if (mode_ == StabilizerMode::kMpc) {
+      r.stats[du] = solver.solve(H, u.data(), p);
+    } else {
+      r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), p);
+    }
+    r.step_offset[di] = step ? p : 0.0;
+
+    // Gamma's foot rotation and height from the predicted state at the touchdown.
+    if (step) {
+      const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
+      const double phi_t = xt[1];
+      const double foot_x = solver.applied_inputs(H, k1, 0.0, p).feet[static_cast<std::size_t>(H.modified_foot)].x;
+      foot_height += config_.foot_height_gain * foot_x * std::sin(phi_t);
+      const double rot = config_.foot_rotation_gain * phi_t;
+      // Sagittal lean (about +y_T) is undone about y; a lateral lean towards +y_T is a
+      // negative rotation about x_T, undone by a positive one.
+      if (d == Direction::kSagittal) r.foot_rotation[1] = -rot;
+      else r.foot_rotation[0] = rot;
+    }
+  }
+  r.foot_rotation = r.foot_rotation.cwiseMax(-config_.max_foot_rotation).cwiseMin(config_.max_foot_rotation);
+  r.foot_height = std::clamp(foot_height, -config_.max_foot_height, config_.max_foot_height);
+  previous_ = r;
+  return r;
+}
+
+}  // namespace lola::mpc_stabilizer

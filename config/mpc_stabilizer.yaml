@@ -1,0 +1,64 @@
+# lola_mpc_stabilizer (components/mpc_stabilizer/README.md): the predictive stabilizer of the
+# paper (section IV), DESIGN.md section 6. Units in brackets.
+mode: mpc                      # off | heuristic | mpc (compose run: the scenario's stabilizer.mode)
+horizon_s: 0.8                 # T_opt [s], one step time (Fig. 7: 0.72 / 0.8 / 0.96)
+euler_step_s: 0.003            # h [s]
+apply_delay_ticks: 4           # L: the result of tick k applies from tick k + L [ticks]
+heuristic_gain: 0.6            # k_1 of (21) [-]
+freeze_before_touchdown_s: 0.1 # Delta L frozen this close to the touchdown [s]
+max_step_offset: 0.15          # |Delta L| sagittal and lateral outward [m]
+max_step_inward: 0.03          # lateral Delta L towards the stance foot [m] (no leg crossing)
+foot_rotation_gain: 1.0        # Delta c = -gain * predicted inclination at the touchdown [-]
+max_foot_rotation: 0.08        # [rad]
+foot_height_gain: 1.0          # Delta z from the predicted inclination at the touchdown [-]
+max_foot_height: 0.02          # [m]
+predict_disturbance: false     # keep the observer's disturbance torque over the horizon
+time_mode: realtime            # --lockstep / --realtime override it
+period_ticks: 20               # one solve per 20 ms
+foot_mass_link: l_shank        # m_f = mass of this link's subtree (shank, ankle, foot, toe); M from the model
+estimate_stale_s: 0.005        # [s]
+# The model of each direction (eq. (3)-(6)). Its masses come from the robot model (M,
+# foot_mass_link), not from here; the contact and stabilization figures are identified
+# against the simulator.
+sagittal:
+  body_inertia: 6.0            # Theta [kg m^2]
+  contact_stiffness: 100000.0  # k_c [N/m]
+  contact_damping: 3000.0      # d_c [N s/m]
+  contact_rest_length: 0.0     # z_0 [m]
+  stabilization_kp: 825.0      # K_p [N m/rad] (local_stabilizer_ik.yaml inclination K_p)
+  stabilization_kd: 250.0      # K_d [N m s/rad]
+  stabilization_lever: 0.11    # d_edge: half the sole length [m]
+  gravity: 9.81
+lateral:
+  body_inertia: 6.0
+  contact_stiffness: 100000.0
+  contact_damping: 3000.0
+  contact_rest_length: 0.0
+  stabilization_kp: 825.0
+  stabilization_kd: 250.0
+  stabilization_lever: 0.05    # half the sole width [m]
+  gravity: 9.81
+weights:                       # cost (2): Q, S on [z, phi, zdot, phidot, dx_b - Delta L, dxdot_b], R on u
+  q_z: 0.0
+  q_phi: 1000.0
+  q_zd: 0.0
+  q_phid: 10.0
+  q_dx: 100.0
+  q_dxd: 1.0
+  s_z: 0.0
+  s_phi: 100.0
+  s_zd: 0.0
+  s_phid: 10.0
+  s_dx: 100.0
+  s_dxd: 10.0
+  r: 0.1
+solver:
+  max_iterations: 3            # the paper's 3
+  u_max: 6.0                   # [m/s^2]
+  parameter_weight: 1.0        # [s]
+  trial_u: 1.0                 # [m/s^2]
+  trial_p: 0.02                # [m]
+  backtrack_factor: 0.5
+  max_backtracks: 12
+  armijo: 0.0001
+  relative_tolerance: 1.0e-10
