@@ -15,7 +15,7 @@ max_foot_height: 0.02          # [m]
 predict_disturbance: false     # keep the observer's disturbance torque over the horizon
 time_mode: realtime            # --lockstep / --realtime override it
 period_ticks: 20               # one solve per 20 ms
-foot_mass_link: l_shank        # m_f = mass of this link's subtree (shank, ankle, foot, toe); M from the model
+foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model
 estimate_stale_s: 0.005        # [s]
 # The model of each direction (eq. (3)-(6)). Its masses come from the robot model (M,
 # foot_mass_link), not from here; the contact and stabilization figures are identified

@@ -1,6 +1,21 @@
 #include "lola/mpc_stabilizer/horizon_builder.hpp"
 
+#include <stdexcept>
+
 namespace lola::mpc_stabilizer {
+
+MassSplit mass_split(const model::Robot& robot, const std::string& foot_link) {
+  const auto& bodies = robot.model.bodies();
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies[b].name == foot_link) {
+      MassSplit m;
+      m.total = robot.model.total_mass();
+      m.foot = robot.model.subtree_mass(static_cast<model::BodyIndex>(b));
+      return m;
+    }
+  }
+  throw std::invalid_argument("foot_mass_link: no link '" + foot_link + "' in " + robot.model.source());
+}
 
 ModelInputs model_inputs(const pattern::PatternSample& sample, const TFrame& frame, Direction d,
                          const MassSplit& masses,

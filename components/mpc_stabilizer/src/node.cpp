@@ -30,19 +30,6 @@
 
 namespace lola::mpc_stabilizer {
 
-MassSplit mass_split(const model::Robot& robot, const std::string& foot_link) {
-  const auto& bodies = robot.model.bodies();
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (bodies[b].name == foot_link) {
-      MassSplit m;
-      m.total = robot.model.total_mass();
-      m.foot = robot.model.subtree_mass(static_cast<model::BodyIndex>(b));
-      return m;
-    }
-  }
-  throw std::invalid_argument("foot_mass_link: no link '" + foot_link + "' in " + robot.model.source());
-}
-
 namespace {
 
 using namespace std::chrono_literals;

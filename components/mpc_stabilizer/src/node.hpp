@@ -6,10 +6,6 @@
 
 namespace lola::mpc_stabilizer {
 
-/// The model's mass split from the robot files (NodeConfig::foot_mass_link); throws
-/// std::invalid_argument naming an unknown link.
-MassSplit mass_split(const model::Robot& robot, const std::string& foot_link);
-
 /// The process's body: runs until shutdown; the exit code.
 int run_mpc_stabilizer_node(bus::NodeContext& ctx, const model::Robot& robot, const NodeConfig& config);
 

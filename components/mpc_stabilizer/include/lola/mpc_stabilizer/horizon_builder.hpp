@@ -20,7 +20,9 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <string>
 
+#include "lola/model/robot_description.hpp"
 #include "lola/mpc_stabilizer/mpc_solver.hpp"
 #include "lola/pattern/walking_pattern.hpp"
 
@@ -56,6 +58,9 @@ struct MassSplit {
   double foot = 3.0;    // m_f [kg]
   double body() const { return total - 2.0 * foot; }
 };
+/// M = the robot's total mass, m_f = the subtree mass of link `foot_link`; throws
+/// std::invalid_argument naming an unknown link.
+MassSplit mass_split(const model::Robot& robot, const std::string& foot_link);
 
 /// The model inputs of direction d at one instant of the plan, the feet moved by
 /// `foot_offsets` (world, [left, right], constant: no velocity). Foot i of the model is

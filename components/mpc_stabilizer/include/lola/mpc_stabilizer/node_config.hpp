@@ -12,9 +12,9 @@ struct NodeConfig {
   PredictiveStabilizerConfig algorithm;
   std::string time_mode = "realtime";  // reader QoS: realtime (newest sample) | lockstep (all)
   int period_ticks = 20;               // one solve per this many device ticks (the paper: 20 ms)
-  // The model's foot point mass is the subtree mass of this link (one leg below the knee)
-  // and M the model's total mass: both from the robot files, not copied numbers.
-  std::string foot_mass_link = "l_shank";
+  // The model's foot point mass is the subtree mass of this link (below the ankle, as the
+  // local_stabilizer_ik's body_mass_ratio) and M the total mass, from the robot files.
+  std::string foot_mass_link = "l_foot";
   double estimate_stale_s = 0.005;     // an older estimate: use the hal's phi_m instead [s]
   template <class V>
   void visit(V& v) {
