@@ -18,25 +18,29 @@ period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model
 estimate_stale_s: 0.005        # [s]
 # The model of each direction (eq. (3)-(6)). Its masses come from the robot model (M,
-# foot_mass_link), not from here; the contact and stabilization figures are identified
-# against the simulator.
+# foot_mass_link), not from here. The contact and stabilization figures are identified
+# against the simulator (effective values of the whole robot with its local stabilization,
+# not the sole's physical stiffness):
+#   build/bin/lola_closed_loop --scenario config/scenarios/identify_model.yaml --identify F
+# fits them (coordinate search in log space from the values here) and writes a full config
+# to F; `--validate` checks the prediction (ctest mpc.prediction_validation).
 sagittal:
   body_inertia: 6.0            # Theta [kg m^2]
-  contact_stiffness: 100000.0  # k_c [N/m]
-  contact_damping: 3000.0      # d_c [N s/m]
+  contact_stiffness: 8349.89  # k_c [N/m]
+  contact_damping: 13290.29      # d_c [N s/m]
   contact_rest_length: 0.0     # z_0 [m]
-  stabilization_kp: 825.0      # K_p [N m/rad] (local_stabilizer_ik.yaml inclination K_p)
-  stabilization_kd: 250.0      # K_d [N m s/rad]
-  stabilization_lever: 0.11    # d_edge: half the sole length [m]
+  stabilization_kp: 1118.51    # K_p [N m/rad]
+  stabilization_kd: 242.25      # K_d [N m s/rad]
+  stabilization_lever: 0.06067  # d_edge [m] (half the sole length: 0.11)
   gravity: 9.81
 lateral:
   body_inertia: 6.0
-  contact_stiffness: 100000.0
-  contact_damping: 3000.0
+  contact_stiffness: 25472.44
+  contact_damping: 1386.83
   contact_rest_length: 0.0
-  stabilization_kp: 825.0
-  stabilization_kd: 250.0
-  stabilization_lever: 0.05    # half the sole width [m]
+  stabilization_kp: 530.08
+  stabilization_kd: 1644.15
+  stabilization_lever: 0.05     # d_edge [m] (half the sole width)
   gravity: 9.81
 weights:                       # cost (2): Q, S on [z, phi, zdot, phidot, dx_b - Delta L, dxdot_b], R on u
   q_z: 0.0

@@ -131,7 +131,7 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
   r.foot_height = 0.0;
   for (auto& u : r.u) std::fill(u.begin(), u.end(), 0.0);
   r.stats = {};
-  if (mode_ == StabilizerMode::kOff) {
+  if (mode_ == StabilizerMode::kOff && !predict_only_) {
     previous_ = r;
     return r;
   }
@@ -224,8 +224,12 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
       H.parameter_min = H.parameter_max = 0.0;
     }
 
-    // Warm start (20): the previous u shifted by the elapsed time, the tail 0.
     std::vector<double>& u = r.u[du];
+    if (predict_only_) {  // predict(): u = 0, the foot lands where it is going now
+      solver.cost(H, u.data(), H.offset_start);
+      continue;
+    }
+    // Warm start (20): the previous u shifted by the elapsed time, the tail 0.
     if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
       const std::vector<double>& up = previous_.u[du];
       for (int k = 0; k < n; ++k) {
@@ -267,8 +271,19 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
   }
   r.foot_rotation = r.foot_rotation.cwiseMax(-config_.max_foot_rotation).cwiseMin(config_.max_foot_rotation);
   r.foot_height = std::clamp(foot_height, -config_.max_foot_height, config_.max_foot_height);
-  previous_ = r;
+  if (!predict_only_) previous_ = r;
   return r;
+}
+
+void PredictiveStabilizer::predict(const StabilizerInput& input, const pattern::WalkingPattern& plan) {
+  predict_only_ = true;
+  try {
+    solve(input, plan);
+  } catch (...) {
+    predict_only_ = false;
+    throw;
+  }
+  predict_only_ = false;
 }
 
 }  // namespace lola::mpc_stabilizer

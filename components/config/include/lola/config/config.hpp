@@ -184,13 +184,15 @@ class Writer {
 
   template <class T>
   void field(const char* key, const T& value, const char* doc = "", Range = {}) {
-    if (doc && *doc) out_ << YAML::Comment(doc);
     out_ << YAML::Key << key << YAML::Value;
     if constexpr (std::is_same_v<T, std::vector<double>>) {
       out_ << YAML::Flow << value;
     } else {
       out_ << value;
     }
+    // After the value: yaml-cpp puts a comment on the line it is emitted at, so one emitted
+    // before the key would trail the previous key's line.
+    if (doc && *doc) out_ << YAML::Comment(doc);
   }
   template <class T>
   void required(const char* key, const T& value, const char* doc = "", Range range = {}) {
@@ -202,8 +204,9 @@ class Writer {
   }
   template <class S>
   void list(const char* key, std::vector<S>& items, const char* doc = "") {
+    out_ << YAML::Key << key;
     if (doc && *doc) out_ << YAML::Comment(doc);
-    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    out_ << YAML::Value << YAML::BeginSeq;
     for (S& item : items) {
       out_ << YAML::BeginMap;
       item.visit(*this);
@@ -213,8 +216,9 @@ class Writer {
   }
   template <class S>
   void section(const char* key, S& sub, const char* doc = "") {
+    out_ << YAML::Key << key;
     if (doc && *doc) out_ << YAML::Comment(doc);
-    out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    out_ << YAML::Value << YAML::BeginMap;
     sub.visit(*this);
     out_ << YAML::EndMap;
   }

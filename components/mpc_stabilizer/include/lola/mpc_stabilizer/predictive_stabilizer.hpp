@@ -124,6 +124,12 @@ class PredictiveStabilizer {
   /// One solve from `input` on `plan` (module comment). Returns the result (also kept).
   const StabilizerResult& solve(const StabilizerInput& input, const pattern::WalkingPattern& plan);
 
+  /// Builds both horizons for `input` on `plan` as solve() does and predicts them with u = 0
+  /// and the modified foot landing where it is going now (no optimization, any mode; the
+  /// warm start is left alone, result() is overwritten). The predictions: prediction(d),
+  /// the horizons: horizon(d). For validating and identifying the model.
+  void predict(const StabilizerInput& input, const pattern::WalkingPattern& plan);
+
   /// Forgets the warm start (after a gap, a plan reset, a mode change).
   void reset();
   void set_mode(StabilizerMode m) { mode_ = m; }
@@ -149,6 +155,7 @@ class PredictiveStabilizer {
   StabilizerResult result_;
   StabilizerResult previous_;
   pattern::PatternSample sample_;
+  bool predict_only_ = false;
 };
 
 }  // namespace lola::mpc_stabilizer
