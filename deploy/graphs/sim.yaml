@@ -10,6 +10,8 @@ vars:                                    # paths relative to the repository root
   sim_config: config/lola_sim.yaml     # compose run: the scenario's (seed, terrain, start_paused)
   scenario: config/scenarios/stand.yaml
   out: runs/sim-graph                    # compose run puts its own output directory here
+  stabilizer_mode: "off"                 # compose run: the scenario's stabilizer.mode (off | heuristic | mpc)
+  stabilizer_horizon_s: "0.8"            # compose run: the scenario's stabilizer.horizon_s [s]
 components:
   sim:
     executable: lola_sim

@@ -20,6 +20,7 @@ if importlib.util.find_spec("yaml") is None:
              "(or: sudo apt-get install python3-yaml)")
 
 import demo  # noqa: E402
+import envelope  # noqa: E402
 import graph  # noqa: E402
 import runs  # noqa: E402
 import scenario  # noqa: E402
@@ -62,6 +63,15 @@ def cmd_run(args):
         return scenario.run(args, root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
                             domain=_requested_domain(args))
     except (FileNotFoundError, ValueError, OSError) as error:
+        print(f"compose: {error}", file=sys.stderr)
+        return 1
+
+
+def cmd_envelope(args):
+    try:
+        return envelope.run(args, root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
+                            domain=_requested_domain(args))
+    except (envelope.EnvelopeError, FileNotFoundError, ValueError, OSError) as error:
         print(f"compose: {error}", file=sys.stderr)
         return 1
 
@@ -277,6 +287,36 @@ def build_parser():
                           help="DDS domain id (default: $LOLA_DOMAIN, else a free one)")
     run_verb.add_argument("--runs-dir", metavar="DIR",
                           help="where to create the run directory (default: runs/)")
+    run_verb.add_argument("--no-plots", dest="plots", action="store_false",
+                          help="write no plots (metrics and logs only)")
+
+    env = verbs.add_parser(
+        "envelope", help="the largest push survived per direction and stabilizer mode (bisection)")
+    env.add_argument("--directions-deg", default="0,90,180,270", metavar="D1,D2,...",
+                     help="push directions, degrees from +x towards +y (default: 0,90,180,270)")
+    env.add_argument("--stabilizer", default="off,heuristic,mpc", metavar="M1,M2,...",
+                     help="stabilizer modes: off, heuristic, mpc (default: all three)")
+    env.add_argument("--duration-s", type=float, default=0.2, metavar="S",
+                     help="push duration (default 0.2 s)")
+    env.add_argument("--phase", type=float, default=0.1, metavar="P",
+                     help="push start after a liftoff, in step times, [0, 1) (default 0.1)")
+    env.add_argument("--gait", choices=sorted(envelope.GAITS), default="step_in_place",
+                     help="step_in_place or walk (config/scenarios/walk_forward.yaml's 0.3 m/s)")
+    env.add_argument("--tolerance-Ns", type=float, default=1.0, metavar="J",
+                     help="bisection tolerance on the impulse (default 1 N s)")
+    env.add_argument("--backend", choices=("graph", "closed_loop"), default="graph",
+                     help="graph: compose run (default); closed_loop: lola_closed_loop (fast)")
+    env.add_argument("--horizon-s", type=float, default=0.8, metavar="S",
+                     help="the scenarios' stabilizer.horizon_s (default 0.8)")
+    env.add_argument("--start-force-N", type=float, default=None, metavar="F",
+                     help="first force tried (default: half the LIPM bound's)")
+    env.add_argument("--after-push-s", type=float, default=3.0, metavar="S",
+                     help="simulated time after the push's end (default 3 s)")
+    env.add_argument("--out", metavar="DIR",
+                     help="envelope.json, envelope.png, runs/ (default: runs/envelope-<time>)")
+    env.add_argument("--domain", type=_domain_id, metavar="N",
+                     help="graph backend: DDS domain id (default: $LOLA_DOMAIN, else a free one)")
+    env.add_argument("--runs-dir", metavar="DIR", help="where the default --out goes (default: runs/)")
 
     verbs.add_parser("down", parents=[run_options], help="stop a running graph")
     verbs.add_parser("ps", parents=[run_options], help="show the components of a run")
@@ -294,7 +334,8 @@ def build_parser():
     return parser
 
 
-VERBS = {"demo": cmd_demo, "probe": cmd_probe, "up": cmd_up, "run": cmd_run, "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
+VERBS = {"demo": cmd_demo, "probe": cmd_probe, "up": cmd_up, "run": cmd_run, "envelope": cmd_envelope,
+         "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
          "kill": cmd_kill, "restart": cmd_restart}
 
 

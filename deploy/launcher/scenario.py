@@ -4,7 +4,10 @@
      directory; lola_scenario --check validates it (errors name file, line and key) and writes
      the run's simulator config (config/lola_sim.yaml with the scenario's seed and terrain).
   2. deploy/graphs/sim.yaml runs with that config, in lockstep unless --realtime; its
-     `scenario` component (lola_scenario) plays and measures it and ends the graph.
+     `scenario` component (lola_scenario) plays and measures it and ends the graph. The
+     scenario's `stabilizer: {mode, horizon_s}` goes to the graph as the vars
+     `stabilizer_mode` (off | heuristic | mpc, default off) and `stabilizer_horizon_s`
+     (default 0.8, in (0.1, 2] s), checked here with an error naming the file and key.
   3. tools/plot_scenario.py plots the per-tick log, tools/plot_record.py the recorder's
      record.csv against the plan; the exit code is 0 iff the scenario's
      success criteria hold.
@@ -36,17 +39,26 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         print((check.stderr or check.stdout).strip())
         print(f"compose: the scenario {scenario_path} is not valid; nothing was started")
         return 1
+    try:
+        stabilizer_mode, stabilizer_horizon_s = stabilizer_vars(scenario_path, played, args.set)
+    except ValueError as error:
+        print(error)
+        print(f"compose: the scenario {scenario_path} is not valid; nothing was started")
+        return 1
     mode = "--realtime" if args.realtime else "--lockstep"
     loaded = graph.load(os.path.join(root, "deploy", "graphs", "sim.yaml"),
                         {"scenario": played, "out": out, "sim_config": sim_config, "mode": mode,
                          # realtime: the device loop, hal and controller at SCHED_FIFO (a
                          # warning, not an error, where the rights are missing)
-                         "rt_priority": "20" if args.realtime else "0"})
-    print(f"[run] scenario {name} ({'realtime' if args.realtime else 'lockstep'}), results in {_display(out)}",
-          flush=True)
+                         "rt_priority": "20" if args.realtime else "0",
+                         "stabilizer_mode": stabilizer_mode,
+                         "stabilizer_horizon_s": stabilizer_horizon_s})
+    print(f"[run] scenario {name} ({'realtime' if args.realtime else 'lockstep'}, stabilizer "
+          f"{stabilizer_mode}, horizon {stabilizer_horizon_s} s), results in {_display(out)}", flush=True)
     outcome, run_dir = supervisor.run_graph(loaded, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
-    plot = _plot(root, out)
-    record_plots = _plot_record(root, out)
+    plots = getattr(args, "plots", True)
+    plot = _plot(root, out) if plots else None
+    record_plots = _plot_record(root, out) if plots else []
     print()
     print(f"[run] metrics: {_display(os.path.join(out, 'metrics.json'))}")
     if plot:
@@ -59,6 +71,57 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         print(f"[run] FAILED: {outcome.reason}")
         return 1
     return 0
+
+
+STABILIZER_MODES = ("off", "heuristic", "mpc")
+DEFAULT_STABILIZER = {"mode": "off", "horizon_s": 0.8}
+HORIZON_RANGE_S = (0.1, 2.0)  # (exclusive, inclusive]
+
+
+def stabilizer_vars(source, played, overrides=()):
+    """The graph vars (stabilizer_mode, stabilizer_horizon_s) of the scenario `played` (the
+    copy with the --set overrides applied), as strings. ValueError names the scenario file
+    `source`, the line of the key there (or the --set that gave it) and the key."""
+    with open(played, encoding="utf-8") as stream:
+        document = yaml.load(stream, Loader=_Yaml12Loader) or {}
+    section = document.get("stabilizer", {}) if isinstance(document, dict) else {}
+    if section is None:
+        section = {}
+    if not isinstance(section, dict):
+        raise ValueError(_where(source, overrides, "stabilizer") + "stabilizer: not a mapping")
+    mode = section.get("mode", DEFAULT_STABILIZER["mode"])
+    horizon = section.get("horizon_s", DEFAULT_STABILIZER["horizon_s"])
+    if not isinstance(mode, str) or mode not in STABILIZER_MODES:
+        raise ValueError(_where(source, overrides, "stabilizer.mode")
+                         + f"stabilizer.mode: '{mode}' is not one of {', '.join(STABILIZER_MODES)}")
+    if (isinstance(horizon, bool) or not isinstance(horizon, (int, float))
+            or not HORIZON_RANGE_S[0] < horizon <= HORIZON_RANGE_S[1]):
+        raise ValueError(_where(source, overrides, "stabilizer.horizon_s")
+                         + f"stabilizer.horizon_s: '{horizon}' is not a number in "
+                         f"({HORIZON_RANGE_S[0]:g}, {HORIZON_RANGE_S[1]:g}] s")
+    return mode, repr(float(horizon))
+
+
+def _where(source, overrides, key):
+    """'FILE:LINE: ' of `key` (dotted) in the scenario file, or 'FILE (--set K=V): '."""
+    for set_key, value in overrides or ():
+        if set_key == key or key.startswith(set_key + "."):
+            return f"{_display(source)} (--set {set_key}={value}): "
+    try:
+        with open(source, encoding="utf-8") as stream:
+            node = yaml.compose(stream, Loader=_Yaml12Loader)
+        line = node.start_mark.line + 1 if node is not None else 1
+        for part in key.split("."):
+            if not isinstance(node, yaml.MappingNode):
+                break
+            found = [(k, v) for k, v in node.value if k.value == part]
+            if not found:
+                break
+            line = found[0][0].start_mark.line + 1
+            node = found[0][1]
+        return f"{_display(source)}:{line}: "
+    except (OSError, yaml.YAMLError):
+        return f"{_display(source)}: "
 
 
 def _scenario_path(root, name):

@@ -1,5 +1,6 @@
 // lola_record: the per-tick log of the main signals (ground truth, sensors, plan,
-// modifications, stabilizer output) of a simulated run, as DIR/record.csv.
+// modifications, stabilizer output) of a simulated run, as DIR/record.csv, and every
+// stabilizer output with its u grids as DIR/stabilizer.csv.
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -12,7 +13,8 @@ int main(int argc, char** argv) {
       "lola_record",
       "Writes one CSV row per rt/lola/sim/truth tick with the sensors, the plan evaluated at\n"
       "that tick, the executed modification and the stabilizer output to DIR/record.csv\n"
-      "(see components/record/README.md; plot with tools/plot_record.py DIR).");
+      "(see components/record/README.md; plot with tools/plot_record.py DIR), and every\n"
+      "rt/lola/stabilizer message to DIR/stabilizer.csv.");
   lola::record::RecordOptions options;
   node.cli().add("--out", "DIR", "output directory (created if missing); required",
                  &options.out_dir);
@@ -41,15 +43,25 @@ int main(int argc, char** argv) {
                      error ? " (" + error.message() + ")" : std::string());
     return 1;
   }
-  lola::record::RecordWriter writer(file);
-  const int rc = node.run([&](lola::bus::NodeContext& ctx) {
-    return lola::record::run_record_node(ctx, options, writer);
-  });
-  file.close();
-  if (!file) {
-    lola::log::error(path, ": writing the record failed");
+  const std::string stabilizer_path =
+      (std::filesystem::path(options.out_dir) / "stabilizer.csv").string();
+  std::ofstream stabilizer_file(stabilizer_path, std::ios::out | std::ios::trunc | std::ios::binary);
+  if (!stabilizer_file) {
+    lola::log::error(stabilizer_path, ": cannot write the stabilizer record");
     return 1;
   }
-  lola::log::info("wrote ", writer.rows_written(), " rows to ", path);
+  lola::record::RecordWriter writer(file);
+  lola::record::StabilizerWriter stabilizer_writer(stabilizer_file);
+  const int rc = node.run([&](lola::bus::NodeContext& ctx) {
+    return lola::record::run_record_node(ctx, options, writer, stabilizer_writer);
+  });
+  file.close();
+  stabilizer_file.close();
+  if (!file || !stabilizer_file) {
+    lola::log::error(!file ? path : stabilizer_path, ": writing the record failed");
+    return 1;
+  }
+  lola::log::info("wrote ", writer.rows_written(), " rows to ", path, ", ",
+                  stabilizer_writer.rows_written(), " stabilizer outputs to ", stabilizer_path);
   return rc;
 }

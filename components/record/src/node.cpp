@@ -7,7 +7,9 @@
 //   in   rt/lola/sensors                SensorState           lola.stream (RELIABLE)
 //   in   rt/lola/plan                   WalkingPlan           lola.latched; PlanFollower
 //   in   rt/lola/control/modification   ExecutedModification  lola.latched
-//   in   rt/lola/stabilizer             StabilizerOutput      lola.event; may be absent
+//   in   rt/lola/stabilizer             StabilizerOutput      lola.event; may be absent (optional:
+//                                                             READY does not wait for it); each
+//                                                             message also one line of stabilizer.csv
 //   out  rt/lola/health                 Health                rows written, counters
 // Every input is handled on the middleware's receive thread (CallbackReader), serialized by
 // one mutex; rows are written from the truth and sensors callbacks (RowAssembler decides
@@ -24,6 +26,7 @@
 #include "lola/pattern/plan_follower.hpp"
 #include "lola/record/planned_motion.hpp"
 #include "lola/record/row_assembler.hpp"
+#include "lola/record/stabilizer_writer.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
 #include "lola_msgs/msg/SensorStatePubSubTypes.h"
@@ -74,9 +77,13 @@ void from_message(const lola_msgs::msg::SensorState& m, SensorPart& s) {
 void from_message(const lola_msgs::msg::ExecutedModification& m, ModificationPart& p) {
   p.tick = static_cast<int64_t>(m.tick());
   copy(p.com_offset, m.com_offset());
+  copy(p.com_velocity_offset, m.com_velocity_offset());
   copy(p.swing_foot_offset, m.swing_foot_offset());
   p.touchdown_count = m.touchdown_count();
   copy(p.touchdown_position, m.touchdown_position());
+  p.fade = m.fade();
+  for (std::size_t f = 0; f < 2; ++f)
+    copy_slice(p.foot_offsets[f], m.foot_offsets(), 3 * f);
 }
 
 void from_message(const lola_msgs::msg::StabilizerOutput& m, StabilizerPart& p) {
@@ -88,16 +95,37 @@ void from_message(const lola_msgs::msg::StabilizerOutput& m, StabilizerPart& p) 
   p.foot_height = m.foot_height();
 }
 
+/// The whole message for stabilizer.csv; `r`'s vectors keep their capacity.
+void from_message(const lola_msgs::msg::StabilizerOutput& m, StabilizerRecord& r) {
+  r.tick = m.tick();
+  r.apply_tick = m.apply_tick();
+  r.mode = m.mode();
+  r.step_index = m.step_index();
+  r.frame_yaw = m.frame_yaw();
+  copy(r.step_offset, m.step_offset());
+  copy(r.foot_rotation, m.foot_rotation());
+  r.foot_height = m.foot_height();
+  copy(r.cost, m.cost());
+  r.iterations = m.iterations();
+  r.solve_time_ms = m.solve_time_ms();
+  r.u_step_s = m.u_step_s();
+  r.u_x.assign(m.u_x().begin(), m.u_x().end());
+  r.u_y.assign(m.u_y().begin(), m.u_y().end());
+}
+
 class RecordNode {
  public:
-  RecordNode(bus::NodeContext& ctx, const RecordOptions& options, RecordWriter& writer)
+  RecordNode(bus::NodeContext& ctx, const RecordOptions& options, RecordWriter& writer,
+             StabilizerWriter& stabilizer_writer)
       : ctx_(ctx),
         writer_(writer),
+        stabilizer_writer_(stabilizer_writer),
         rows_(options.sensor_wait_ticks),
         rows_written_(ctx.health().counter("rows_written")),
         truth_duplicates_(ctx.health().counter("truth_duplicates")),
         rows_without_own_sensors_(ctx.health().counter("rows_without_own_sensors")),
-        plans_refused_(ctx.health().counter("plans_refused")) {
+        plans_refused_(ctx.health().counter("plans_refused")),
+        stabilizer_outputs_(ctx.health().counter("stabilizer_outputs")) {
     using namespace lola_msgs::msg;
     plan_in_ = std::make_unique<bus::CallbackReader<WalkingPlanPubSubType>>(
         ctx.participant(), bus::topics::kPlan, [this](const WalkingPlan& m) { on_plan(m); });
@@ -139,8 +167,9 @@ class RecordNode {
     rows_.finish();
     write_ready_rows();
     writer_.flush();
+    stabilizer_writer_.flush();
     update_counters();
-    if (!writer_.ok()) {
+    if (!writer_.ok() || !stabilizer_writer_.ok()) {
       log::error("writing the record failed");
       return 1;
     }
@@ -173,6 +202,8 @@ class RecordNode {
     std::lock_guard<std::mutex> lock(mutex_);
     from_message(m, stabilizer_);
     rows_.offer_stabilizer(stabilizer_);
+    from_message(m, stabilizer_record_);
+    stabilizer_writer_.write(stabilizer_record_);
   }
 
   void on_plan(const lola_msgs::msg::WalkingPlan& m) {
@@ -199,13 +230,14 @@ class RecordNode {
     rows_written_.store(static_cast<int64_t>(writer_.rows_written()));
     truth_duplicates_.store(rows_.truth_duplicates());
     rows_without_own_sensors_.store(rows_.rows_without_own_sensors());
+    stabilizer_outputs_.store(static_cast<int64_t>(stabilizer_writer_.rows_written()));
     ctx_.health().set_tick(last_tick_);
   }
 
   void update_health() {
     std::lock_guard<std::mutex> lock(mutex_);
     update_counters();
-    if (!writer_.ok()) {
+    if (!writer_.ok() || !stabilizer_writer_.ok()) {
       ctx_.health().set_state(bus::HealthState::kFault, "writing the record failed");
     } else if (writer_.rows_written() == 0) {
       ctx_.health().set_state(bus::HealthState::kOk, "waiting for the first truth tick");
@@ -216,6 +248,7 @@ class RecordNode {
 
   bus::NodeContext& ctx_;
   RecordWriter& writer_;
+  StabilizerWriter& stabilizer_writer_;
   std::mutex mutex_;  // guards everything below (the receive callbacks and the health loop)
   RowAssembler rows_;
   pattern::PlanFollower plans_;
@@ -225,11 +258,13 @@ class RecordNode {
   SensorPart sensors_;
   ModificationPart modification_;
   StabilizerPart stabilizer_;
+  StabilizerRecord stabilizer_record_;
   uint64_t last_tick_ = 0;
   std::atomic<int64_t>& rows_written_;
   std::atomic<int64_t>& truth_duplicates_;
   std::atomic<int64_t>& rows_without_own_sensors_;
   std::atomic<int64_t>& plans_refused_;
+  std::atomic<int64_t>& stabilizer_outputs_;
   // Declared last: destroyed first, so no callback runs on a half-destroyed node.
   std::atomic<bool> truth_seen_{false};  // a truth sample arrived (READY)
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
@@ -242,8 +277,9 @@ class RecordNode {
 
 }  // namespace
 
-int run_record_node(bus::NodeContext& ctx, const RecordOptions& options, RecordWriter& writer) {
-  RecordNode node(ctx, options, writer);
+int run_record_node(bus::NodeContext& ctx, const RecordOptions& options, RecordWriter& writer,
+                    StabilizerWriter& stabilizer_writer) {
+  RecordNode node(ctx, options, writer, stabilizer_writer);
   return node.run();
 }
 

@@ -5,16 +5,19 @@
 
 #include "lola/bus/node.hpp"
 #include "lola/record/record_writer.hpp"
+#include "lola/record/stabilizer_writer.hpp"
 
 namespace lola::record {
 
 struct RecordOptions {
-  std::string out_dir;         // --out DIR: the log is DIR/record.csv
+  std::string out_dir;         // --out DIR: DIR/record.csv and DIR/stabilizer.csv
   int sensor_wait_ticks = 20;  // --sensor-wait-ticks N (RowAssembler)
 };
 
-/// Records until shutdown into `writer`, then writes the rows still pending and flushes.
+/// Records until shutdown into `writer` (one row per truth tick) and `stabilizer_writer` (one
+/// line per StabilizerOutput), then writes the rows still pending and flushes.
 /// The exit code: 0, or 1 if writing failed.
-int run_record_node(bus::NodeContext& ctx, const RecordOptions& options, RecordWriter& writer);
+int run_record_node(bus::NodeContext& ctx, const RecordOptions& options, RecordWriter& writer,
+                    StabilizerWriter& stabilizer_writer);
 
 }  // namespace lola::record

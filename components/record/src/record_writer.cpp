@@ -1,31 +1,9 @@
 // RecordWriter: RecordRow -> one CSV line (see record_writer.hpp).
 #include "lola/record/record_writer.hpp"
 
-#include <charconv>
-#include <cstdint>
-#include <type_traits>
+#include "lola/record/csv_number.hpp"
 
 namespace lola::record {
-namespace {
-
-/// Appends `value` to `line`: integers in decimal, bools as 0/1, doubles in their shortest
-/// round-trip form ("nan", "inf", "-inf" when not finite).
-template <class T>
-void append_number(std::string& line, T value) {
-  char buffer[32];
-  std::to_chars_result result{};
-  if constexpr (std::is_same_v<T, bool>) {
-    buffer[0] = value ? '1' : '0';
-    result.ptr = buffer + 1;
-  } else if constexpr (std::is_same_v<T, uint8_t>) {
-    result = std::to_chars(buffer, buffer + sizeof buffer, static_cast<unsigned>(value));
-  } else {
-    result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  }
-  line.append(buffer, result.ptr);
-}
-
-}  // namespace
 
 RecordWriter::RecordWriter(std::ostream& out) : out_(out) {
   out_ << header() << '\n';

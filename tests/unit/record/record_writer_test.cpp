@@ -60,9 +60,13 @@ RecordRow known_row() {
   row.plan.stance = {true, false};
   row.modification.tick = 1234;
   row.modification.com_offset = {0.001, -0.002};
+  row.modification.com_velocity_offset = {0.03, -0.04};
   row.modification.swing_foot_offset = {0.01, 0.0, -0.005};
   row.modification.touchdown_count = 7;
   row.modification.touchdown_position = {0.6, 0.1, 0.0};
+  row.modification.fade = 0.25;
+  row.modification.foot_offsets[0] = {0.011, 0.012, 0.013};
+  row.modification.foot_offsets[1] = {-0.021, -0.022, -0.023};
   row.stabilizer.tick = 1230;
   row.stabilizer.apply_tick = 1234;
   row.stabilizer.mode = 2;
@@ -96,8 +100,11 @@ TEST(RecordWriter, WritesTheHeaderOnceInTheDocumentedOrder) {
       "fts_force_r_x", "fts_force_r_y", "fts_force_r_z", "fts_torque_l_x", "fts_torque_l_y",
       "fts_torque_l_z", "fts_torque_r_x", "fts_torque_r_y", "fts_torque_r_z",
       "total_normal_force", "push_x", "push_y", "push_z", "fallen", "com_offset_x",
-      "com_offset_y", "swing_offset_x", "swing_offset_y", "swing_offset_z", "touchdown_count",
-      "touchdown_x", "touchdown_y", "touchdown_z", "stabilizer_mode", "step_offset_x",
+      "com_offset_y", "com_velocity_offset_x", "com_velocity_offset_y", "swing_offset_x",
+      "swing_offset_y", "swing_offset_z", "touchdown_count",
+      "touchdown_x", "touchdown_y", "touchdown_z", "fade", "foot_offset_l_x", "foot_offset_l_y",
+      "foot_offset_l_z", "foot_offset_r_x", "foot_offset_r_y", "foot_offset_r_z",
+      "stabilizer_mode", "step_offset_x",
       "step_offset_y", "foot_rotation_x", "foot_rotation_y", "foot_height"};
   // clang-format on
   EXPECT_EQ(RecordWriter::column_names(), expected);
@@ -152,9 +159,16 @@ TEST(RecordWriter, WritesARowFromKnownSamples) {
   EXPECT_EQ(value("push_x"), "60");
   EXPECT_EQ(value("fallen"), "0");
   EXPECT_EQ(value("com_offset_y"), "-0.002");
+  EXPECT_EQ(value("com_velocity_offset_x"), "0.03");
+  EXPECT_EQ(value("com_velocity_offset_y"), "-0.04");
   EXPECT_EQ(value("swing_offset_z"), "-0.005");
   EXPECT_EQ(value("touchdown_count"), "7");
   EXPECT_EQ(value("touchdown_x"), "0.6");
+  EXPECT_EQ(value("fade"), "0.25");
+  EXPECT_EQ(value("foot_offset_l_x"), "0.011");
+  EXPECT_EQ(value("foot_offset_l_z"), "0.013");
+  EXPECT_EQ(value("foot_offset_r_y"), "-0.022");
+  EXPECT_EQ(value("foot_offset_r_z"), "-0.023");
   EXPECT_EQ(value("stabilizer_mode"), "2");
   EXPECT_EQ(value("step_offset_y"), "-0.03");
   EXPECT_EQ(value("foot_rotation_y"), "0.002");

@@ -51,10 +51,13 @@ struct PlanPart {
 /// rt/lola/control/modification (ExecutedModification), joined on its tick.
 struct ModificationPart {
   int64_t tick = kNoSample;
-  Vec2 com_offset{};         // Delta x_b [m], world
-  Vec3 swing_foot_offset{};  // [m], world
+  Vec2 com_offset{};           // Delta x_b [m], world
+  Vec2 com_velocity_offset{};  // Delta xdot_b [m/s], world
+  Vec3 swing_foot_offset{};    // [m], world
   uint32_t touchdown_count = 0;
   Vec3 touchdown_position{};  // actual sole centre at the latest touchdown [m], world
+  double fade = 0.0;          // blend factor of the stabilizer's modification [0, 1]
+  std::array<Vec3, 2> foot_offsets{};  // executed offset of each sole from w_id [left, right] [m], world
 };
 
 /// rt/lola/stabilizer (StabilizerOutput), joined on its apply_tick (the output in force).
@@ -130,9 +133,12 @@ void for_each_column(Row& row, Column&& column) {
   vec("push", t.push_force, 3);
   column("fallen", t.fallen);
   vec("com_offset", m.com_offset, 2);
+  vec("com_velocity_offset", m.com_velocity_offset, 2);
   vec("swing_offset", m.swing_foot_offset, 3);
   column("touchdown_count", m.touchdown_count);
   vec("touchdown", m.touchdown_position, 3);
+  column("fade", m.fade);
+  per_foot("foot_offset", "", m.foot_offsets);
   column("stabilizer_mode", u.mode);
   vec("step_offset", u.step_offset, 2);
   vec("foot_rotation", u.foot_rotation, 2);

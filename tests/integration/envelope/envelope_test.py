@@ -1,0 +1,117 @@
+#!/usr/bin/python3
+"""The quick form of `deploy/compose envelope`: two directions, stabilizer off, a coarse
+tolerance. Checks envelope.json's structure, the bisection's monotonicity (a force above the
+reported limit fell, the limit itself (or the baseline's 0 N) did not, every run at or below
+the limit survived), the tolerance, the LIPM bound (positive, finite) and that the output
+says which stabilizer ran.
+
+usage: envelope_test.py --backend graph|closed_loop [--domain N] [--keep DIR]
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+DIRECTIONS = [0.0, 90.0]
+TOLERANCE_NS = 10.0
+DURATION_S = 0.2
+
+
+def fail(message):
+    print(f"FAIL: {message}")
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+
+
+def finite(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--backend", required=True, choices=("graph", "closed_loop"))
+    parser.add_argument("--domain", type=int)
+    parser.add_argument("--keep", help="write the envelope here and keep it")
+    args = parser.parse_args(argv)
+    out = args.keep or tempfile.mkdtemp(prefix="lola-envelope-")
+    command = [os.path.join(ROOT, "deploy", "compose"), "envelope", "--directions-deg",
+               ",".join(f"{d:g}" for d in DIRECTIONS), "--stabilizer", "off", "--duration-s", str(DURATION_S),
+               "--tolerance-Ns", str(TOLERANCE_NS), "--backend", args.backend, "--out", out]
+    if args.domain is not None:
+        command += ["--domain", str(args.domain)]
+    env = dict(os.environ, LOLA_COMPOSE_NO_BUILD="1")
+    started = time.monotonic()
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
+    print(done.stdout)
+    print(done.stderr, file=sys.stderr)
+    print(f"envelope: {time.monotonic() - started:.1f} s wall")
+    check(done.returncode == 0, f"compose envelope exited with {done.returncode}")
+    check("LIPM bound" in done.stdout and "stabilizer that ran" in done.stdout, "no table on stdout")
+    with open(os.path.join(out, "envelope.json"), encoding="utf-8") as stream:
+        d = json.load(stream)
+    for key in ("gait", "backend", "stabilizer_modes", "directions_deg", "push", "tolerance_Ns", "timing", "lipm",
+                "results"):
+        check(key in d, f"envelope.json has no '{key}'")
+    check(d["backend"] == args.backend and d["stabilizer_modes"] == ["off"], "backend or modes")
+    check(d["directions_deg"] == DIRECTIONS, f"directions {d['directions_deg']}")
+    check(d["push"]["duration_s"] == DURATION_S and d["tolerance_Ns"] == TOLERANCE_NS, "push or tolerance")
+    t = d["timing"]
+    check(t["swing_side"] in ("left", "right"), f"swing side {t['swing_side']}")
+    check(t["push_start_s"] >= 3.0 and finite(t["run_duration_s"]), f"timing {t}")
+    check(t["run_duration_s"] <= t["push_start_s"] + DURATION_S + 3.5, "runs longer than push + 3 s")
+    check(os.path.exists(os.path.join(out, "envelope.png")), "no envelope.png")
+    check(len(d["results"]) == len(DIRECTIONS), f"{len(d['results'])} results")
+    for r in d["results"]:
+        name = f"{r.get('stabilizer_mode')} {r.get('direction_deg')} deg"
+        for key in ("max_impulse_Ns", "max_force_N", "lowest_fall_force_N", "lipm_bound_Ns", "fraction_of_bound",
+                    "monotone", "stabilizer_ran", "runs"):
+            check(key in r, f"{name}: no '{key}'")
+        check(r["stabilizer_mode"] == "off", name)
+        bound = r["lipm_bound_Ns"]
+        check(finite(bound) and bound > 0, f"{name}: LIPM bound {bound}")
+        check(finite(r["max_impulse_Ns"]) and r["max_impulse_Ns"] >= 0, f"{name}: {r['max_impulse_Ns']}")
+        check(abs(r["max_impulse_Ns"] - r["max_force_N"] * DURATION_S) < 1e-9, f"{name}: impulse != force x duration")
+        check(abs(r["fraction_of_bound"] - r["max_impulse_Ns"] / bound) < 1e-9, f"{name}: fraction")
+        check(isinstance(r["stabilizer_ran"], str) and r["stabilizer_ran"], f"{name}: which stabilizer ran")
+        if args.backend == "closed_loop":
+            check("no stabilizer output" in r["stabilizer_ran"], f"{name}: {r['stabilizer_ran']}")
+        runs = r["runs"]
+        check(runs, f"{name}: no runs")
+        for run in runs:
+            for key in ("force_N", "impulse_Ns", "fell", "max_abs_inclination_deg", "stabilizer"):
+                check(key in run, f"{name}: a run without '{key}'")
+            check(isinstance(run["fell"], bool), f"{name}: fell is not a bool")
+            incl = run["max_abs_inclination_deg"]
+            check(finite(incl["x"]) and finite(incl["y"]), f"{name}: inclination {incl}")
+        limit = r["max_force_N"]
+        above = [run for run in runs if run["force_N"] > limit]
+        check(any(run["fell"] for run in above), f"{name}: no run above {limit} N fell")
+        check(all(not run["fell"] for run in runs if run["force_N"] <= limit), f"{name}: a fall at or below the limit")
+        if limit > 0:
+            check(any(run["force_N"] == limit and not run["fell"] for run in runs), f"{name}: the limit was not run")
+        else:
+            check(t["baseline"]["max_abs_inclination_deg"] is not None, f"{name}: no baseline")
+        check((r["lowest_fall_force_N"] - limit) * DURATION_S <= TOLERANCE_NS + 1e-9, f"{name}: not to the tolerance")
+        check(r["lowest_fall_force_N"] == min(run["force_N"] for run in runs if run["fell"]),
+              f"{name}: lowest fall")
+        check(r["monotone"] is True, f"{name}: not monotone")
+        print(f"{name}: {r['max_impulse_Ns']:.1f} N s of a {bound:.1f} N s bound, {len(runs)} runs, "
+              f"{r['stabilizer_ran']}")
+    if not args.keep:
+        shutil.rmtree(out, ignore_errors=True)
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
