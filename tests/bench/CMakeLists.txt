@@ -12,3 +12,4 @@ add_test(NAME sim_bench_smoke COMMAND sim_bench --benchmark_min_time=0.05
 set_tests_properties(sim_bench_smoke PROPERTIES LABELS bench TIMEOUT 120)
 add_subdirectory(ik)
 add_subdirectory(mpc)
+add_subdirectory(observer)
