@@ -8,9 +8,9 @@ heuristic_gain: 0.6            # k_1 of (21) [-]
 freeze_before_touchdown_s: 0.1 # Delta L frozen this close to the touchdown [s]
 max_step_offset: 0.15          # |Delta L| sagittal and lateral outward [m]
 max_step_inward: 0.03          # lateral Delta L towards the stance foot [m] (no leg crossing)
-foot_rotation_gain: 1.0        # Delta c = -gain * predicted inclination at the touchdown [-]
+foot_rotation_gain: 0.0        # Delta c = -gain * predicted inclination at the touchdown [-] (0: see the README, held in stance it tilts the robot)
 max_foot_rotation: 0.08        # [rad]
-foot_height_gain: 1.0          # Delta z from the predicted inclination at the touchdown [-]
+foot_height_gain: 0.0          # Delta z from the predicted inclination at the touchdown [-] (0 until tuned)
 max_foot_height: 0.02          # [m]
 predict_disturbance: false     # keep the observer's disturbance torque over the horizon
 time_mode: realtime            # --lockstep / --realtime override it

@@ -3,7 +3,7 @@
 # stepping in place with local stabilization only, four 0.2 s pushes at the upper body that
 # the robot recovers from without the predictive stabilizer (forward, backward, left, right).
 description: "identification pushes: 8 N s forward, backward, left, right while stepping in place"
-duration_s: 14.0
+duration_s: 16.0
 seed: 1
 gait: {mode: step_in_place, step_time_s: 0.8}
 pushes:

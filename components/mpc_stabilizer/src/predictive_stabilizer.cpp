@@ -225,8 +225,11 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
     }
 
     std::vector<double>& u = r.u[du];
-    if (predict_only_) {  // predict(): u = 0, the foot lands where it is going now
+    const bool enabled = config_.directions == "both" ||
+                         (config_.directions == "sagittal") == (d == Direction::kSagittal);
+    if (predict_only_ || !enabled) {  // predict(): u = 0, the foot lands where it is going now
       solver.cost(H, u.data(), H.offset_start);
+      r.step_offset[di] = step && !predict_only_ ? H.offset_start : 0.0;
       continue;
     }
     // Warm start (20): the previous u shifted by the elapsed time, the tail 0.

@@ -48,6 +48,7 @@ bool parse_mode(const std::string& text, StabilizerMode& out);
 /// config/mpc_stabilizer.yaml (the algorithm's part).
 struct PredictiveStabilizerConfig {
   std::string mode = "mpc";            // off | heuristic | mpc
+  std::string directions = "both";     // both | sagittal | lateral: the others are not modified
   double horizon_s = 0.8;              // T_opt [s] (one step time; Fig. 7: 0.72, 0.96)
   double euler_step_s = 0.003;         // h [s]
   int apply_delay_ticks = 4;           // L: the result applies at tick + L [ticks]
@@ -67,6 +68,7 @@ struct PredictiveStabilizerConfig {
   template <class V>
   void visit(V& v) {
     v.choice("mode", mode, {"off", "heuristic", "mpc"}, "predictive stabilization mode");
+    v.choice("directions", directions, {"both", "sagittal", "lateral"}, "directions stabilized");
     v.field("horizon_s", horizon_s, "T_opt [s]", config::Range{0.05, 2.0});
     v.field("euler_step_s", euler_step_s, "h [s]", config::Range{1e-4, 0.05});
     v.field("apply_delay_ticks", apply_delay_ticks, "L [ticks]", config::Range{0, 100});
