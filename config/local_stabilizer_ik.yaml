@@ -44,8 +44,21 @@ stabilizer:
   max_placement_correction: 0.05                 # |correction| per axis [m]
   placement_fade_time: 0.5                       # its fade-out once both feet are planned down [s]
 
+# The predictive stabilizer's modification Delta w from rt/lola/stabilizer
+# (StabilizerModificationConfig, stabilizer_modification.hpp): CoM from u, swing foot to Gamma.
+modification:
+  fade_time_s: 0.1                 # fade in / out of the modification (quintic) [s]
+  stale_after_s: 0.06              # command in force this old (from its apply_tick): fade out [s] (3 missed 20 ms cycles)
+  freeze_before_touchdown_s: 0.1   # a command this close to the step's touchdown leaves its target as it is [s]
+  body_mass_ratio: 0.0             # m_b / M, Delta x_com = (m_b / M) Delta x_b [-]; 0: 1 - 2 m_f / M of the robot model (0.947)
+  max_step_offset: 0.2             # |Delta L_x|, |Delta L_y| in the T frame [m]
+  max_foot_rotation: 0.1           # |Delta c_x|, |Delta c_y| [rad]
+  max_foot_height: 0.03            # |Delta z| [m]
+  max_com_offset: 0.1              # |Delta x_com|, horizontal [m]
+
 # The node (lola_local_stabilizer_ik).
 time_mode: realtime         # realtime | lockstep (--lockstep): reader QoS, DESIGN.md section 4
 resync_gap_s: 0.02          # a sensor tick this long after the last command: resynchronize [s]
 modification_period_s: 0.02 # control/modification at each touchdown and at least this often [s]
 sensors_stale_s: 0.1        # no sensors for this long: health STALE [s]
+estimate_stale_s: 0.005     # observer estimate at most this far behind the sensors: used instead of phi_m [s]

@@ -1,12 +1,15 @@
 # lola_wbik: the algorithms of the local_stabilizer_ik process, without DDS: whole-body
 # inverse kinematics (damped least squares, Liegeois null-space redundancy resolution,
-# hard joint limits) and local stabilization (hybrid force/position control). The node
+# hard joint limits), local stabilization (hybrid force/position control) and the predictive
+# stabilizer's modification Delta w (StabilizerModification, its message translators). The node
 # (src/node.cpp, src/main.cpp) puts them on the bus.
 add_library(lola_wbik
   src/damped_least_squares.cpp
   src/local_stabilizer.cpp
   src/local_stabilizer_ik.cpp
   src/pattern_targets.cpp
+  src/stabilizer_messages.cpp
+  src/stabilizer_modification.cpp
   src/touchdown_detector.cpp
   src/task_kinematics.cpp
   src/whole_body_ik.cpp)

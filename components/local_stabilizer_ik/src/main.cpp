@@ -1,4 +1,5 @@
-// lola_local_stabilizer_ik: w_mod -> local stabilization -> whole-body IK -> joint commands.
+// lola_local_stabilizer_ik: w_id + Delta w (stabilizer) -> local stabilization -> whole-body IK ->
+// joint commands.
 #include <optional>
 
 #include "lola/bus/node.hpp"
@@ -8,8 +9,9 @@
 int main(int argc, char** argv) {
   lola::bus::NodeMain node(
       "lola_local_stabilizer_ik",
-      "Follows the walking plan with hybrid force/position control and whole-body IK:\n"
-      "sensors and plan in, control/joint_command and control/modification out\n"
+      "Follows the walking plan, modified by the predictive stabilizer, with hybrid\n"
+      "force/position control and whole-body IK: sensors, plan and (optional) stabilizer\n"
+      "and estimate in, control/joint_command and control/modification out\n"
       "(see components/local_stabilizer_ik/README.md).");
   lola::local_stabilizer_ik::NodeConfig config;
   std::string urdf = LOLA_SOURCE_DIR "/config/robot/lola.urdf";
@@ -32,6 +34,7 @@ int main(int argc, char** argv) {
       return lola::local_stabilizer_ik::run_local_stabilizer_ik_node(ctx, *robot, config);
     });
   } catch (const std::exception& e) {  // the controller refuses its config (e.g. K tick > 1)
+    // or the modification its mass ratio
     lola::log::error(node.options().config_file, ": ", e.what());
     return 1;
   }

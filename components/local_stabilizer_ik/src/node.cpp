@@ -6,21 +6,29 @@
 //                                                            of tick k is answered at once
 //   in   rt/lola/plan                  WalkingPlan           w_id, latched; PlanFollower
 //                                                            switches revisions at their tick
+//   in   rt/lola/stabilizer            StabilizerOutput      Delta w (u, Gamma), ~50 Hz, from
+//                                                            its apply_tick (optional)
+//   in   rt/lola/estimate              InclinationEstimate   observer, 1 kHz: phi, phidot
+//                                                            when fresh, else the hal's phi_m
+//                                                            (optional)
 //   out  rt/lola/control/joint_command JointCommand          tick k + 1, state_tick k
 //   out  rt/lola/control/modification  ExecutedModification  at each touchdown (actual sole
 //                                                            pose) and every
-//                                                            modification_period_s
+//                                                            modification_period_s: fade,
+//                                                            executed Delta x_com, feet offsets
 //   out  rt/lola/health                Health                state, counters
-// Both inputs are handled on the middleware's receive thread (CallbackReader: the command
-// leaves within the callback of its sample), serialized by one mutex.
+// Every input is handled on the middleware's receive thread (CallbackReader: the command
+// leaves within the callback of its sample), serialized by one mutex. Neither the stabilizer
+// nor the estimate is needed for READY: without them w_mod = w_id (StabilizerModification
+// does nothing before its first command) and the inclination is the hal's phi_m.
+//
+// Per sample: w_id(k + 1) -> to_task_targets -> StabilizerModification::apply (+ Delta w)
+// -> LocalStabilizerIk::step.
 //
 // Resynchronization: at the first sample, after the device tick went back (a simulator
 // reset) and after a gap of resync_gap_s without commands (this process was stalled and the
 // hal held the robot), the controller restarts from the measured posture and blends to w_mod
 // (LocalStabilizerIk::resynchronize), so the first command is the posture the robot has.
-//
-// Not yet: Delta w from rt/lola/stabilizer and the observer's estimate (issue "Predictive
-// stabilization"); w_mod = w_id and the inclination is the hal's measurement until then.
 #include "node.hpp"
 
 #include <chrono>
@@ -32,11 +40,15 @@
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
+#include "lola/local_stabilizer_ik/stabilizer_messages.hpp"
+#include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
 #include "lola/local_stabilizer_ik/touchdown_detector.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
+#include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
 #include "lola_msgs/msg/SensorStatePubSubTypes.h"
+#include "lola_msgs/msg/StabilizerOutputPubSubTypes.h"
 #include "lola_msgs/msg/WalkingPlanPubSubTypes.h"
 
 namespace lola::local_stabilizer_ik {
@@ -69,10 +81,13 @@ class LocalStabilizerIkNode {
       : ctx_(ctx),
         config_(config),
         controller_(robot, config.algorithm),
+        modification_(config.modification, robot, config.algorithm.tick_s),
         touchdowns_detector_(robot),
         resync_gap_ticks_(static_cast<uint64_t>(std::llround(config.resync_gap_s / config.algorithm.tick_s))),
         modification_period_ticks_(static_cast<uint64_t>(
             std::max(1LL, std::llround(config.modification_period_s / config.algorithm.tick_s)))),
+        estimate_stale_ticks_(
+            static_cast<uint64_t>(std::llround(config.estimate_stale_s / config.algorithm.tick_s))),
         command_out_(ctx.participant(), bus::topics::kJointCommand),
         modification_out_(ctx.participant(), bus::topics::kModification),
         commands_published_(ctx.health().counter("commands_published")),
@@ -82,7 +97,15 @@ class LocalStabilizerIkNode {
         plans_accepted_(ctx.health().counter("plans_accepted")),
         plans_refused_(ctx.health().counter("plans_refused")),
         touchdowns_(ctx.health().counter("touchdowns")),
-        compute_us_max_(ctx.health().counter("compute_us_max")) {
+        compute_us_max_(ctx.health().counter("compute_us_max")),
+        stabilizer_accepted_(ctx.health().counter("stabilizer_accepted")),
+        stabilizer_rejected_(ctx.health().counter("stabilizer_rejected")),
+        stabilizer_stale_(ctx.health().counter("stabilizer_stale")),
+        stabilizer_late_(ctx.health().counter("stabilizer_late")),
+        stabilizer_clamped_(ctx.health().counter("stabilizer_clamped")),
+        stabilizer_targets_ignored_(ctx.health().counter("stabilizer_targets_ignored")),
+        estimates_used_(ctx.health().counter("estimates_used")),
+        estimates_stale_(ctx.health().counter("estimates_stale")) {
     sensors_.joint_position = Eigen::VectorXd::Zero(robot.model.joint_count());
     const char* profile =
         config.time_mode == "lockstep" ? bus::profiles::kStream : bus::profiles::kStreamLatest;
@@ -92,14 +115,26 @@ class LocalStabilizerIkNode {
     sensors_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>>(
         ctx.participant(), bus::topics::kSensors,
         [this](const lola_msgs::msg::SensorState& m) { on_sensors(m); }, profile);
+    stabilizer_in_ =
+        std::make_unique<bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType>>(
+            ctx.participant(), bus::topics::kStabilizer,
+            [this](const lola_msgs::msg::StabilizerOutput& m) { on_stabilizer(m); });
+    estimate_in_ =
+        std::make_unique<bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType>>(
+            ctx.participant(), bus::topics::kEstimate,
+            [this](const lola_msgs::msg::InclinationEstimate& m) { on_estimate(m); }, profile);
     ctx.health().watch("sensors", sensors_in_->counters());
     ctx.health().watch("plan", plan_in_->counters());
+    ctx.health().watch("stabilizer", stabilizer_in_->counters());
+    ctx.health().watch("estimate", estimate_in_->counters());
     ctx.health().watch("joint_command", command_out_.counters());
     ctx.health().watch("modification", modification_out_.counters());
   }
 
   ~LocalStabilizerIkNode() {
     sensors_in_.reset();  // no callback after this
+    estimate_in_.reset();
+    stabilizer_in_.reset();
     plan_in_.reset();
   }
 
@@ -141,6 +176,39 @@ class LocalStabilizerIkNode {
     }
   }
 
+  // A solve of the mpc_stabilizer: queued until its apply_tick.
+  void on_stabilizer(const lola_msgs::msg::StabilizerOutput& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const char* why = from_message(m, stabilizer_command_);
+    if (!why && modification_.offer(stabilizer_command_) == StabilizerModification::Offer::kRejected)
+      why = modification_.problem();
+    if (why) {
+      ++stabilizer_rejections_;
+      if (log::worth_logging(static_cast<int64_t>(stabilizer_rejections_)))
+        log::warn("stabilizer output of tick ", m.tick(), " (apply ", m.apply_tick(), ") refused: ", why);
+      note_problem(std::string("stabilizer output refused: ") + why);
+    }
+    update_stabilizer_counters();
+  }
+
+  // The newest estimate (by tick); on_sensors() judges its age.
+  void on_estimate(const lola_msgs::msg::InclinationEstimate& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (have_estimate_ && m.tick() < estimate_.tick()) return;  // overtaken
+    estimate_ = m;
+    have_estimate_ = true;
+  }
+
+  void update_stabilizer_counters() {
+    const StabilizerModificationCounters& c = modification_.counters();
+    stabilizer_accepted_.store(static_cast<int64_t>(c.commands_accepted));
+    stabilizer_rejected_.store(static_cast<int64_t>(stabilizer_rejections_));
+    stabilizer_stale_.store(static_cast<int64_t>(c.stale_fades));
+    stabilizer_late_.store(static_cast<int64_t>(c.commands_late));
+    stabilizer_clamped_.store(static_cast<int64_t>(c.commands_clamped + c.com_offset_clamped));
+    stabilizer_targets_ignored_.store(static_cast<int64_t>(c.step_targets_ignored));
+  }
+
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
@@ -152,6 +220,8 @@ class LocalStabilizerIkNode {
       log::warn("sensor tick went back from ", last_state_tick_, " to ", tick,
                 ": device restarted, resynchronizing");
       synchronized_ = false;
+      modification_.reset();  // its commands and ticks belong to the old run
+      have_estimate_ = false;
     }
     plans_.advance(command_tick);
     if (!plans_.has_plan()) {
@@ -162,6 +232,15 @@ class LocalStabilizerIkNode {
     plan.evaluate(plan.time_of(command_tick), sample_);
     to_task_targets(sample_, targets_);
     from_message(m, sensors_);
+    if (have_estimate_) {
+      if (estimate_inclination(estimate_, tick, estimate_stale_ticks_, sensors_.inclination,
+                               sensors_.inclination_rate)) {
+        sensors_.inclination_valid = true;
+        ++estimates_used_;
+      } else {
+        ++estimates_stale_;  // the hal's phi_m from from_message() stays
+      }
+    }
     if (!sensors_.joint_position.allFinite() || (m.valid() & valid::VALID_JOINTS) == 0) {
       // The hal forwards only checked samples; a sample without joints cannot be answered.
       if (log::worth_logging(++samples_invalid_)) log::warn("sensor tick ", tick, ": joints not valid");
@@ -171,6 +250,13 @@ class LocalStabilizerIkNode {
       log::warn("no command for ", tick - last_state_tick_, " ticks: resynchronizing");
       synchronized_ = false;
     }
+    const uint64_t stale_fades = modification_.counters().stale_fades;
+    modification_.apply(command_tick, plan, sample_, targets_);  // w_mod = w_id + Delta w
+    if (modification_.counters().stale_fades != stale_fades &&
+        log::worth_logging(static_cast<int64_t>(modification_.counters().stale_fades)))
+      log::warn("tick ", command_tick, ": no fresh stabilizer output for ",
+                config_.modification.stale_after_s, " s: fading the modification out");
+    update_stabilizer_counters();
     try {
       if (!synchronized_) {
         controller_.resynchronize(sensors_, targets_);
@@ -219,19 +305,24 @@ class LocalStabilizerIkNode {
   }
 
   void publish_modification(uint64_t command_tick, int64_t state_stamp_ns) {
-    const TaskTargets& executed = controller_.executed_targets();
     modification_msg_.tick(command_tick);
     modification_msg_.stamp_ns(state_stamp_ns + static_cast<int64_t>(std::llround(config_.algorithm.tick_s * 1e9)));
     modification_msg_.plan_revision(plans_.active().revision);
-    modification_msg_.fade(0.0);  // no stabilizer modification yet
-    const Eigen::Vector3d com = executed.com_position - sample_.com_position;
-    const Eigen::Vector3d com_rate = executed.com_velocity - sample_.com_velocity;
+    // The stabilizer's modification as executed (not the resync blend nor the local
+    // stabilizer's own foot corrections): fade w, Delta x_com = (m_b / M) w Delta x_b and its
+    // rate, the feet's offsets from w_id.
+    modification_msg_.fade(modification_.fade());
+    const Eigen::Vector2d com = modification_.com_offset();
+    const Eigen::Vector2d com_rate = modification_.com_velocity_offset();
     modification_msg_.com_offset() = {com.x(), com.y()};
     modification_msg_.com_velocity_offset() = {com_rate.x(), com_rate.y()};
-    Eigen::Vector3d swing = Eigen::Vector3d::Zero();
-    for (int f = 0; f < 2; ++f)
-      if (!targets_.contact[f]) swing = executed.feet[f].position - sample_.feet[f].position;
+    const Eigen::Vector3d swing = modification_.swing_foot_offset();
     modification_msg_.swing_foot_offset() = {swing.x(), swing.y(), swing.z()};
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Vector3d& o = modification_.foot_offset(f).position;
+      for (int axis = 0; axis < 3; ++axis)
+        modification_msg_.foot_offsets()[3 * f + axis] = o[axis];
+    }
     modification_out_.publish(modification_msg_);
     last_modification_tick_ = command_tick;
   }
@@ -262,9 +353,11 @@ class LocalStabilizerIkNode {
   const NodeConfig& config_;
   std::mutex mutex_;  // guards everything below (two receive callbacks and the health loop)
   LocalStabilizerIk controller_;
+  StabilizerModification modification_;
   TouchdownDetector touchdowns_detector_;
   const uint64_t resync_gap_ticks_;
   const uint64_t modification_period_ticks_;
+  const uint64_t estimate_stale_ticks_;
   pattern::PlanFollower plans_;
   pattern::PatternSample sample_;
   TaskTargets targets_;
@@ -279,6 +372,18 @@ class LocalStabilizerIkNode {
   std::atomic<int64_t>& plans_refused_;
   std::atomic<int64_t>& touchdowns_;
   std::atomic<int64_t>& compute_us_max_;
+  std::atomic<int64_t>& stabilizer_accepted_;
+  std::atomic<int64_t>& stabilizer_rejected_;  // by the translator or the modification's queue
+  std::atomic<int64_t>& stabilizer_stale_;     // fade-outs for want of fresh commands
+  std::atomic<int64_t>& stabilizer_late_;      // arrived after their apply_tick
+  std::atomic<int64_t>& stabilizer_clamped_;   // Gamma or the CoM offset at a limit
+  std::atomic<int64_t>& stabilizer_targets_ignored_;
+  std::atomic<int64_t>& estimates_used_;   // samples with the observer's inclination
+  std::atomic<int64_t>& estimates_stale_;  // samples back on phi_m with an estimate received
+  StabilizerCommand stabilizer_command_;   // the translator's scratch (8 kB: not on the stack)
+  uint64_t stabilizer_rejections_ = 0;
+  lola_msgs::msg::InclinationEstimate estimate_{};
+  bool have_estimate_ = false;
   lola_msgs::msg::JointCommand command_msg_{};
   lola_msgs::msg::ExecutedModification modification_msg_{};
   uint32_t sequence_ = 0;
@@ -291,6 +396,8 @@ class LocalStabilizerIkNode {
   std::array<char, 200> last_problem_{};
   // Declared last: destroyed first, so no callback runs on a half-destroyed node.
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType>> stabilizer_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType>> estimate_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>> sensors_in_;
 };
 

@@ -1,15 +1,18 @@
 // Parameters of the lola_local_stabilizer_ik process (config/local_stabilizer_ik.yaml): the
-// algorithm's (LocalStabilizerIkConfig, at the top level of the file) and the node's own.
+// algorithm's (LocalStabilizerIkConfig, at the top level of the file), the predictive
+// stabilizer's modification (section `modification`) and the node's own.
 #pragma once
 
 #include <string>
 
 #include "lola/local_stabilizer_ik/local_stabilizer_ik.hpp"
+#include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
 
 namespace lola::local_stabilizer_ik {
 
 struct NodeConfig {
   LocalStabilizerIkConfig algorithm;
+  StabilizerModificationConfig modification;  // Delta w from rt/lola/stabilizer
   std::string time_mode = "realtime";  // reader QoS: realtime (newest sample) | lockstep (all)
   // A sensor tick this far after the last commanded one: the node was stalled and the hal
   // held the robot; resynchronize to the measured posture instead of jumping [s].
@@ -18,13 +21,18 @@ struct NodeConfig {
   double modification_period_s = 0.02;
   // No sensors for this long: health STALE [s].
   double sensors_stale_s = 0.1;
+  // The observer's estimate (rt/lola/estimate) replaces the hal's phi_m when it is valid and
+  // its tick at most this far behind the sensors' tick [s].
+  double estimate_stale_s = 0.005;
   template <class V>
   void visit(V& v) {
     algorithm.visit(v);
+    v.section("modification", modification, "the predictive stabilizer's modification Delta w");
     v.choice("time_mode", time_mode, {"realtime", "lockstep"}, "reader QoS (DESIGN.md section 4)");
     v.field("resync_gap_s", resync_gap_s, "[s]", config::Range{0.002, 10.0});
     v.field("modification_period_s", modification_period_s, "[s]", config::Range{0.001, 10.0});
     v.field("sensors_stale_s", sensors_stale_s, "[s]", config::Range{0.002, 10.0});
+    v.field("estimate_stale_s", estimate_stale_s, "[s]", config::Range{0.0, 1.0});
   }
 };
 
