@@ -9,9 +9,19 @@
 //
 //   lola_closed_loop --scenario config/scenarios/step_in_place.yaml [--out log.csv]
 //
-// LOLA_CL_DEBUG=1 prints each touchdown (odometry, commanded, true) on stderr.
+// The scenario's stabilizer.mode runs the predictive stabilizer (lola_mpc) every 20 ms on the
+// hal's phi_m, its result applied from tick + L through the local_stabilizer_ik's
+// StabilizerModification, as the graph does (without the observer).
+// --identify F / --validate: the MPC's prediction model against this run's physics
+// (model_identification.hpp); --u-probes adds known CoM accelerations to check its input
+// response.
+//
+// LOLA_CL_DEBUG=1 prints each touchdown (odometry, commanded, true) on stderr;
+// LOLA_CL_MPC=1 each solve, LOLA_CL_MPC_PRED=1 also its predictions.
 // Prints one JSON object of metrics; the CSV has one row per tick (truth, plan, executed,
 // local stabilizer). Exit code 0 iff the scenario's success criteria hold, 4 if not.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -25,13 +35,17 @@
 #include "lola/hal/sensor_conversion.hpp"
 #include "lola/local_stabilizer_ik/node_config.hpp"
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
+#include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
 #include "lola/local_stabilizer_ik/touchdown_detector.hpp"
+#include "lola/mpc_stabilizer/node_config.hpp"
+#include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
 #include "lola/model/robot_description.hpp"
 #include "lola/pattern/message_translators.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola/planner/planner.hpp"
 #include "lola/planner/robot_stance.hpp"
 #include "lola/sim/robot_simulation.hpp"
+#include "model_identification.hpp"
 #include "planned_touchdowns.hpp"
 #include "scenario_config.hpp"
 #include "scenario_metrics.hpp"
@@ -49,7 +63,30 @@ struct Files {
   std::string hal = LOLA_SOURCE_DIR "/config/hal.yaml";
   std::string planner = LOLA_SOURCE_DIR "/config/planner.yaml";
   std::string lsik = LOLA_SOURCE_DIR "/config/local_stabilizer_ik.yaml";
+  std::string mpc = LOLA_SOURCE_DIR "/config/mpc_stabilizer.yaml";
+  std::string identify;  // fit the prediction model, write the mpc config here
+  bool validate = false;   // check the prediction against the truth after each push
+  std::string u_probes;    // "T:UX:UY:D;...": known CoM acceleration modifications (identification)
 };
+
+// The predictive stabilizer's result as the local_stabilizer_ik receives it.
+void to_command(const mpc_stabilizer::StabilizerResult& r, local_stabilizer_ik::StabilizerCommand& c) {
+  c.tick = r.tick;
+  c.apply_tick = r.apply_tick;
+  c.plan_revision = r.plan_revision;
+  c.step_index = r.step_index;
+  c.mode = static_cast<local_stabilizer_ik::StabilizerMode>(r.mode);
+  c.frame_yaw = r.frame_yaw;
+  c.step_offset = r.step_offset;
+  c.foot_rotation = r.foot_rotation;
+  c.foot_height = r.foot_height;
+  c.u_step_s = r.u_step_s;
+  const bool with_u = r.mode == mpc_stabilizer::StabilizerMode::kMpc;
+  c.u_x_count = with_u ? static_cast<int>(r.u[0].size()) : 0;
+  c.u_y_count = with_u ? static_cast<int>(r.u[1].size()) : 0;
+  for (int i = 0; i < c.u_x_count; ++i) c.u_x[static_cast<std::size_t>(i)] = r.u[0][static_cast<std::size_t>(i)];
+  for (int i = 0; i < c.u_y_count; ++i) c.u_y[static_cast<std::size_t>(i)] = r.u[1][static_cast<std::size_t>(i)];
+}
 
 /// A section of a node's YAML file, loaded into `config` with the file's checks.
 template <class T>
@@ -138,6 +175,72 @@ int run(const Files& files) {
   local_stabilizer_ik::NodeConfig lsik_config;
   config::load_file(files.lsik, lsik_config);
 
+  // The predictive stabilizer (mode from the scenario), every period_ticks, its result applied
+  // from tick + L through the local_stabilizer_ik's StabilizerModification.
+  mpc_stabilizer::NodeConfig mpc_config;
+  config::load_file(files.mpc, mpc_config);
+  const std::string file_mode = mpc_config.algorithm.mode;
+  mpc_config.algorithm.mode = scenario.stabilizer.mode;
+  mpc_config.algorithm.horizon_s = scenario.stabilizer.horizon_s;
+  mpc_stabilizer::PredictiveStabilizer predictive(
+      mpc_config.algorithm, mpc_stabilizer::mass_split(robot, mpc_config.foot_mass_link));
+  local_stabilizer_ik::StabilizerModification modification(lsik_config.modification, robot);
+  const bool stabilizing = scenario.stabilizer.mode != "off";
+  mpc_stabilizer::StabilizerInput mpc_input;
+  local_stabilizer_ik::StabilizerCommand mpc_command;
+  double solve_ms_max = 0.0, solve_ms_sum = 0.0;
+  int solves = 0;
+
+  // Prediction windows after each push (--identify, --validate): every 50 ms from the end of
+  // the push for 0.3 s, each one horizon long.
+  tools::ModelIdentification identification;
+  std::vector<uint64_t> window_ticks;
+  std::vector<Eigen::Vector2d> window_push;  // the push's horizontal force, world
+  if (!files.identify.empty() || files.validate) {
+    for (const auto& p : scenario.pushes)
+      for (int i = 0; i <= 6; ++i) {
+        window_ticks.push_back(static_cast<uint64_t>(std::llround((p.start_s + p.duration_s) / pattern::kTickPeriodS)) + 50u * i);
+        window_push.emplace_back(p.force_N[0], p.force_N[1]);
+      }
+    // Undisturbed stepping before the first push, every 0.2 s from 2 s on: the model must
+    // also keep the robot upright on the plan alone (no push: both directions scored).
+    const double first_push = scenario.pushes.empty() ? scenario.duration_s : scenario.pushes.front().start_s;
+    for (double t = 2.0; t + mpc_config.algorithm.horizon_s + 0.1 < first_push; t += 0.2) {
+      window_ticks.push_back(static_cast<uint64_t>(std::llround(t / pattern::kTickPeriodS)));
+      window_push.emplace_back(0.0, 0.0);
+    }
+    std::vector<std::size_t> order(window_ticks.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return window_ticks[a] < window_ticks[b]; });
+    std::vector<uint64_t> ticks_sorted;
+    std::vector<Eigen::Vector2d> push_sorted;
+    for (std::size_t i : order) {
+      ticks_sorted.push_back(window_ticks[i]);
+      push_sorted.push_back(window_push[i]);
+    }
+    window_ticks = ticks_sorted;
+    window_push = push_sorted;
+  }
+  std::size_t next_window = 0;
+  struct Probe {
+    uint64_t tick;
+    Eigen::Vector2d u;
+    double duration_s;
+  };
+  std::vector<Probe> probes;
+  for (std::size_t at = 0; at < files.u_probes.size();) {
+    const std::size_t end = std::min(files.u_probes.find(';', at), files.u_probes.size());
+    double t = 0, ux = 0, uy = 0, d = 0;
+    if (std::sscanf(files.u_probes.substr(at, end - at).c_str(), "%lf:%lf:%lf:%lf", &t, &ux, &uy, &d) != 4 || d <= 0.0 || t <= 0.0)
+      throw std::invalid_argument("--u-probes: '" + files.u_probes.substr(at, end - at) + "' is not T_S:UX:UY:DURATION_S");
+    probes.push_back({static_cast<uint64_t>(std::llround(t / pattern::kTickPeriodS)), {ux, uy}, d});
+    at = end + 1;
+  }
+  std::sort(probes.begin(), probes.end(), [](const Probe& a, const Probe& b) { return a.tick < b.tick; });
+  std::size_t next_probe = 0;
+  Eigen::Vector2d bump_u = Eigen::Vector2d::Zero();
+  double bump_duration = 0.0;
+
   sim::RobotSimulation sim(robot, sim_config);
   hal::SensorConverter converter(robot, sensor_config);
   planner::Planner planner(planner_config, planner::nominal_stance(robot));
@@ -207,7 +310,101 @@ int run(const Files& files) {
     plans.advance(k + 1);
     const pattern::WalkingPattern& plan = plans.active();
     plan.evaluate(plan.time_of(k + 1), sample);
+    if (stabilizing && k % static_cast<uint64_t>(mpc_config.period_ticks) == 0 && k > 0) {
+      mpc_input.tick = k;
+      mpc_input.inclination = input.inclination;
+      mpc_input.inclination_rate = input.inclination_rate;
+      mpc_input.z = {NAN, NAN};
+      mpc_input.zd = {0.0, 0.0};
+      mpc_input.com_offset = modification.com_offset();
+      mpc_input.com_velocity_offset = modification.com_velocity_offset();
+      for (int f = 0; f < 2; ++f) mpc_input.foot_offsets[static_cast<std::size_t>(f)] = modification.foot_offset(f).position;
+      pattern::PlanFollower at_apply = plans;  // the plan in force at the apply tick
+      at_apply.advance(k + static_cast<uint64_t>(mpc_config.algorithm.apply_delay_ticks));
+      const auto begin = std::chrono::steady_clock::now();
+      const mpc_stabilizer::StabilizerResult& r = predictive.solve(mpc_input, at_apply.active());
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+      solve_ms_max = std::max(solve_ms_max, ms);
+      solve_ms_sum += ms;
+      ++solves;
+      to_command(r, mpc_command);
+      if (modification.offer(mpc_command) == local_stabilizer_ik::StabilizerModification::Offer::kRejected)
+        std::fprintf(stderr, "tick %llu: stabilizer command refused: %s\n", static_cast<unsigned long long>(k), modification.problem());
+      if (std::getenv("LOLA_CL_MPC"))
+        std::fprintf(stderr, "mpc %llu: phi %.4f %.4f dL %.4f %.4f u0 %.3f %.3f cost %.3g->%.3g %.3g->%.3g it %d %d com %.4f %.4f\n",
+                     static_cast<unsigned long long>(k), input.inclination.x(), input.inclination.y(), r.step_offset.x(), r.step_offset.y(),
+                     r.u[0][0], r.u[1][0], r.stats[0].initial_cost, r.stats[0].final_cost, r.stats[1].initial_cost, r.stats[1].final_cost,
+                     r.stats[0].iterations, r.stats[1].iterations, modification.com_offset().x(), modification.com_offset().y());
+      if (std::getenv("LOLA_CL_MPC_PRED")) {
+        for (int d = 0; d < 2; ++d) {
+          const auto& pr = predictive.prediction(d == 0 ? mpc_stabilizer::Direction::kSagittal : mpc_stabilizer::Direction::kLateral);
+          const auto& hz = predictive.horizon(d == 0 ? mpc_stabilizer::Direction::kSagittal : mpc_stabilizer::Direction::kLateral);
+          std::fprintf(stderr, "  pred %d foot %d td %d:", d, hz.modified_foot, hz.touchdown_step);
+          for (std::size_t i = 0; i < pr.size(); i += 30)
+            std::fprintf(stderr, " [z %.4f phi %.4f dx %.3f | b %.3f f0 %.3f/%.3f f1 %.3f/%.3f]", pr[i][0], pr[i][1], pr[i][4], hz.motion[i].body.x,
+                         hz.motion[i].feet[0].x, hz.motion[i].feet[0].zeta, hz.motion[i].feet[1].x, hz.motion[i].feet[1].zeta);
+          std::fprintf(stderr, "\n");
+        }
+      }
+    }
+    // --u-probes: a CoM acceleration modification of known size (T frame) from a tick on,
+    // through the local_stabilizer_ik's modification, with a prediction window at it: the
+    // model's response to u against the simulator's.
+    if (next_probe < probes.size() && k + 4 == probes[next_probe].tick && !stabilizing) {
+      const Probe& pr = probes[next_probe++];
+      local_stabilizer_ik::StabilizerCommand c;
+      c.tick = k;
+      c.apply_tick = pr.tick;
+      c.plan_revision = plan.revision;
+      c.mode = local_stabilizer_ik::StabilizerMode::kMpc;
+      c.u_step_s = 0.003;
+      c.u_x_count = c.u_y_count = 400;
+      for (int i = 0; i < 400; ++i) {
+        const bool on = i * 0.003 < pr.duration_s;
+        c.u_x[static_cast<std::size_t>(i)] = on ? pr.u.x() : 0.0;
+        c.u_y[static_cast<std::size_t>(i)] = on ? pr.u.y() : 0.0;
+      }
+      if (modification.offer(c) == local_stabilizer_ik::StabilizerModification::Offer::kRejected)
+        throw std::runtime_error(std::string("u probe refused: ") + modification.problem());
+      window_ticks.insert(window_ticks.begin() + static_cast<std::ptrdiff_t>(next_window), k);
+      window_push.insert(window_push.begin() + static_cast<std::ptrdiff_t>(next_window), pr.u);
+      bump_u = pr.u;
+      bump_duration = pr.duration_s;
+    }
+    if (next_window < window_ticks.size() && k == window_ticks[next_window]) {
+      ++next_window;
+      mpc_stabilizer::StabilizerInput truth_input;
+      truth_input.tick = k;
+      truth_input.inclination = sim.truth().inclination;
+      truth_input.inclination_rate = sim.truth().inclination_rate;
+      truth_input.z = {NAN, NAN};
+      truth_input.com_offset = modification.com_offset();
+      truth_input.com_velocity_offset = modification.com_velocity_offset();
+      for (int f = 0; f < 2; ++f) truth_input.foot_offsets[static_cast<std::size_t>(f)] = modification.foot_offset(f).position;
+      pattern::PlanFollower at_apply = plans;
+      at_apply.advance(k + static_cast<uint64_t>(mpc_config.algorithm.apply_delay_ticks));
+      predictive.predict(truth_input, at_apply.active());
+      tools::PredictionWindow w;
+      w.start_tick = predictive.result().apply_tick;
+      w.frame_yaw = predictive.result().frame_yaw;
+      w.horizons = {predictive.horizon(mpc_stabilizer::Direction::kSagittal), predictive.horizon(mpc_stabilizer::Direction::kLateral)};
+      mpc_stabilizer::TFrame frame;
+      frame.yaw = w.frame_yaw;
+      const Eigen::Vector2d force = frame.to_frame(window_push[next_window - 1]);
+      w.nominal = force.norm() == 0.0;
+      for (int d = 0; d < 2; ++d) w.pushed[static_cast<std::size_t>(d)] = !w.nominal && std::abs(force[d]) > 0.3 * force.norm();
+      if (bump_duration > 0.0) {
+        for (int d = 0; d < 2; ++d) {
+          const int n = w.horizons[static_cast<std::size_t>(d)].steps;
+          w.u[static_cast<std::size_t>(d)].assign(static_cast<std::size_t>(n), 0.0);
+          for (int i = 0; i < n && i * 0.003 < bump_duration; ++i) w.u[static_cast<std::size_t>(d)][static_cast<std::size_t>(i)] = bump_u[d];
+        }
+        bump_duration = 0.0;
+      }
+      identification.add_window(std::move(w));
+    }
     local_stabilizer_ik::to_task_targets(sample, targets);
+    modification.apply(k + 1, plan, sample, targets);
     if (k == 0) {
       controller.resynchronize(input, targets);
       touchdowns.reset(targets);
@@ -241,6 +438,7 @@ int run(const Files& files) {
     ts.base_yaw = std::atan2(heading.y(), heading.x());
     ts.fallen = truth.fallen;
     metrics.add(ts);
+    if (!window_ticks.empty()) identification.add_truth(truth.tick, truth.inclination);
     planned_touchdowns.at_tick(plan, truth.tick, [&](const pattern::Footstep& step) {
       const int f = pattern::foot_index(step.side);
       metrics.add_touchdown((truth.sole_position[f].head<2>() - step.position.head<2>()).norm());
@@ -306,10 +504,45 @@ int run(const Files& files) {
   // The tool's own figures, next to the scenario's.
   json.insert(json.find("  \"success\""), "  \"touchdowns_executed\": " + std::to_string(touchdowns.count()) +
                                               ",\n  \"reanchors\": " + std::to_string(reanchors) +
-                                              ",\n  \"samples_rejected\": " + std::to_string(rejected) + ",\n");
+                                              ",\n  \"samples_rejected\": " + std::to_string(rejected) +
+                                              ",\n  \"stabilizer\": {\"mode\": \"" + scenario.stabilizer.mode + "\", \"solves\": " + std::to_string(solves) + "}" +
+                                              ",\n  \"solve_ms_mean\": " + std::to_string(solves ? solve_ms_sum / solves : 0.0) +
+                                              ",\n  \"solve_ms_max\": " + std::to_string(solve_ms_max) + ",\n");
   std::printf("%s", json.c_str());
-  const bool ok = metrics.failure().empty();
+  bool ok = metrics.failure().empty();
   if (!ok) std::fprintf(stderr, "scenario FAILED: %s\n", metrics.failure().c_str());
+  if (!files.identify.empty() || files.validate) {
+    const auto report = [&](const char* what, const mpc_stabilizer::ModelParameters& sag,
+                            const mpc_stabilizer::ModelParameters& lat) {
+      const auto scores = identification.score(sag, lat);
+      std::fprintf(stderr, "prediction (%s), %zu windows of %.2f s: worst RMS error / excursion %.3f\n",
+                   what, scores.size(), mpc_config.algorithm.horizon_s, tools::ModelIdentification::worst_ratio(scores));
+      for (const auto& sc : scores)
+        std::fprintf(stderr, "  %s window at tick %llu: sagittal %.4f / %.4f rad, lateral %.4f / %.4f rad\n",
+                     sc.nominal ? "undisturbed" : "push", static_cast<unsigned long long>(sc.start_tick), sc.rms_error[0], sc.excursion[0], sc.rms_error[1], sc.excursion[1]);
+      return scores.empty() ? 1e9 : tools::ModelIdentification::worst_ratio(scores);
+    };
+    const mpc_stabilizer::ModelParameters& sag = predictive.config().sagittal;
+    const mpc_stabilizer::ModelParameters& lat = predictive.config().lateral;
+    const double worst = report("config", sag, lat);
+    if (!files.identify.empty()) {
+      mpc_stabilizer::NodeConfig fitted = mpc_config;
+      fitted.algorithm.mode = file_mode;
+      fitted.algorithm.sagittal = identification.fit(0, sag);
+      fitted.algorithm.lateral = identification.fit(1, lat);
+      report("fitted", fitted.algorithm.sagittal, fitted.algorithm.lateral);
+      std::ofstream out(files.identify);
+      out << "# lola_closed_loop --identify: config/mpc_stabilizer.yaml with the prediction model fitted\n"
+          << "# against the simulator on " << files.scenario << " (body_mass, foot_mass: the robot's, for reference)\n"
+          << config::to_yaml(fitted);
+      if (!out) throw std::runtime_error("cannot write " + files.identify);
+      std::fprintf(stderr, "wrote %s\n", files.identify.c_str());
+    }
+    if (files.validate && !(worst < 0.25)) {
+      std::fprintf(stderr, "prediction validation FAILED: worst RMS error %.3f of the excursion (limit 0.25)\n", worst);
+      ok = false;
+    }
+  }
   return ok ? 0 : 4;
 }
 
@@ -325,6 +558,10 @@ int main(int argc, char** argv) {
   cli.add("--hal-config", "FILE", "hal config (sensors section)", &files.hal);
   cli.add("--planner-config", "FILE", "planner config (planner section)", &files.planner);
   cli.add("--lsik-config", "FILE", "local_stabilizer_ik config", &files.lsik);
+  cli.add("--mpc-config", "FILE", "mpc_stabilizer config", &files.mpc);
+  cli.add("--identify", "FILE", "fit the MPC's prediction model to the run (pushes, stabilizer off); write the mpc config", &files.identify);
+  cli.add("--u-probes", "LIST", "T_S:UX:UY:DURATION_S;... known CoM acceleration modifications [m/s^2] (T frame) with a prediction window each", &files.u_probes);
+  cli.add_switch("--validate", "check the MPC's prediction against the truth after each push (exit 4 if above 25 % of the excursion)", &files.validate);
   cli.add("--robot", "FILE", "robot description YAML", &files.robot);
   cli.add("--urdf", "FILE", "robot URDF", &files.urdf);
   std::string error;
