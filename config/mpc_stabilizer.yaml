@@ -16,7 +16,8 @@ predict_disturbance: false     # keep the observer's disturbance torque over the
 time_mode: realtime            # --lockstep / --realtime override it
 period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model
-estimate_stale_s: 0.005        # [s]
+estimate_stale_s: 0.005        # an older estimate: the hal's phi_m instead [s]
+lockstep_wait_s: 0.1           # lockstep: the longest wait for the estimate and modification of a solve's tick [s]
 # The model of each direction (eq. (3)-(6)). Its masses come from the robot model (M,
 # foot_mass_link), not from here. The contact and stabilization figures are identified
 # against the simulator (effective values of the whole robot with its local stabilization,

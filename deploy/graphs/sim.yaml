@@ -1,9 +1,11 @@
 # The simulation graph that `deploy/compose run --scenario F` plays a scenario on:
 # simulator -> hal -> local_stabilizer_ik -> hal -> simulator, the planner feeding the plan,
 # lola_record, which writes the per-tick record.csv of the main signals, and lola_scenario,
-# which publishes the scenario's commands and pushes, measures it and ends the graph. (observer and mpc_stabilizer join it with the issue "Predictive stabilization".)
+# which publishes the scenario's commands and pushes, measures it and ends the graph; the
+# observer and the mpc_stabilizer (the scenario's stabilizer.mode, off publishes a zero
+# modification) feed the local_stabilizer_ik.
 name: sim
-description: "simulator, hal, planner, local_stabilizer_ik and the scenario player"
+description: "simulator, hal, planner, observer, mpc_stabilizer, local_stabilizer_ik, recorder and the scenario player"
 vars:                                    # paths relative to the repository root (the components' cwd)
   mode: --lockstep                       # or --realtime
   rt_priority: "0"                       # SCHED_FIFO priority of the 1 kHz loop (compose run --realtime: 20)
@@ -33,6 +35,20 @@ components:
     ready: {line: READY, timeout_s: 30}
     restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
     required: true
+  observer:
+    executable: lola_observer
+    args: [--config, "${root}/config/observer.yaml", "${mode}"]
+    depends_on: [planner]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: false                      # without it: the hal's phi_m
+  mpc:
+    executable: lola_mpc_stabilizer
+    args: [--config, "${root}/config/mpc_stabilizer.yaml", "${mode}", --mode, "${stabilizer_mode}", --horizon-s, "${stabilizer_horizon_s}"]
+    depends_on: [observer]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: false                      # without it: w_mod fades back to w_id
   lsik:
     executable: lola_local_stabilizer_ik
     args: [--config, "${root}/config/local_stabilizer_ik.yaml", "${mode}", "--rt-priority=${rt_priority}"]
@@ -50,7 +66,7 @@ components:
   scenario:
     executable: lola_scenario
     args: [--scenario, "${scenario}", --out, "${out}", --sim-paused]
-    depends_on: [lsik, record]
+    depends_on: [lsik, record, mpc]
     ready: {line: READY, timeout_s: 60}
     restart: {policy: never}
     required: true

@@ -21,6 +21,11 @@
 // leaves within the callback of its sample), serialized by one mutex. Neither the stabilizer
 // nor the estimate is needed for READY: without them w_mod = w_id (StabilizerModification
 // does nothing before its first command) and the inclination is the hal's phi_m.
+// Lockstep: while a stabilizer (observer) is matched, a sample whose command tick is an
+// apply_tick of the stabilizer's grid (tick + stabilizer_delay_ticks, ticks divisible by
+// stabilizer_period_ticks) without its output yet (whose estimate has not come yet) is held
+// back and answered when that input arrives, or after lockstep_wait_s (counted,
+// lockstep_waits_timed_out): the run is then the same whatever the processes' timing.
 //
 // Per sample: w_id(k + 1) -> to_task_targets -> StabilizerModification::apply (+ Delta w)
 // -> LocalStabilizerIk::step.
@@ -97,6 +102,7 @@ class LocalStabilizerIkNode {
         plans_accepted_(ctx.health().counter("plans_accepted")),
         plans_refused_(ctx.health().counter("plans_refused")),
         touchdowns_(ctx.health().counter("touchdowns")),
+        lockstep_waits_timed_out_(ctx.health().counter("lockstep_waits_timed_out")),
         compute_us_max_(ctx.health().counter("compute_us_max")),
         stabilizer_accepted_(ctx.health().counter("stabilizer_accepted")),
         stabilizer_rejected_(ctx.health().counter("stabilizer_rejected")),
@@ -187,8 +193,12 @@ class LocalStabilizerIkNode {
       if (log::worth_logging(static_cast<int64_t>(stabilizer_rejections_)))
         log::warn("stabilizer output of tick ", m.tick(), " (apply ", m.apply_tick(), ") refused: ", why);
       note_problem(std::string("stabilizer output refused: ") + why);
+    } else {
+      stabilizer_seen_ = true;
+      last_apply_tick_ = std::max(last_apply_tick_, m.apply_tick());
     }
     update_stabilizer_counters();
+    answer_deferred(false);
   }
 
   // The newest estimate (by tick); on_sensors() judges its age.
@@ -197,6 +207,34 @@ class LocalStabilizerIkNode {
     if (have_estimate_ && m.tick() < estimate_.tick()) return;  // overtaken
     estimate_ = m;
     have_estimate_ = true;
+    answer_deferred(false);
+  }
+
+  // Lockstep: are the inputs of sample `tick` there (the stabilizer output applying at its
+  // command tick once the stabilizer runs, the estimate of the tick once the observer runs)?
+  bool inputs_ready(uint64_t tick) const {
+    if (config_.time_mode != "lockstep") return true;
+    const uint64_t command_tick = tick + 1;
+    const auto period = static_cast<uint64_t>(config_.stabilizer_period_ticks);
+    const auto delay = static_cast<uint64_t>(config_.stabilizer_delay_ticks);
+    if (stabilizer_in_->matched() > 0 && command_tick >= delay && (command_tick - delay) % period == 0 &&
+        (!stabilizer_seen_ || last_apply_tick_ < command_tick))
+      return false;
+    if (estimate_in_->matched() > 0 && (!have_estimate_ || estimate_.tick() < tick)) return false;
+    return true;
+  }
+
+  // Answers the deferred sample once its inputs are there, or after lockstep_wait_s anyway.
+  void answer_deferred(bool timed_out) {
+    if (!deferred_valid_) return;
+    if (!timed_out && !inputs_ready(deferred_.tick())) return;
+    if (timed_out) {
+      ++lockstep_waits_timed_out_;
+      log::warn("sensor tick ", deferred_.tick(), ": no stabilizer output / estimate after ",
+                config_.lockstep_wait_s, " s: answered without");
+    }
+    deferred_valid_ = false;
+    handle_sensors(deferred_, bus::monotonic_ns());
   }
 
   void update_stabilizer_counters() {
@@ -212,6 +250,20 @@ class LocalStabilizerIkNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
+    if (deferred_valid_) {
+      if (m.tick() == deferred_.tick()) return;  // a redelivery of the waiting sample
+      answer_deferred(true);                     // a newer sample: the device moved on
+    }
+    if (!inputs_ready(m.tick())) {
+      deferred_ = m;
+      deferred_valid_ = true;
+      deferred_since_ns_ = begin_ns;
+      return;
+    }
+    handle_sensors(m, begin_ns);
+  }
+
+  void handle_sensors(const lola_msgs::msg::SensorState& m, int64_t begin_ns) {
     last_sample_ns_ = begin_ns;
     const uint64_t tick = m.tick();
     const uint64_t command_tick = tick + 1;
@@ -285,7 +337,9 @@ class LocalStabilizerIkNode {
       modification_msg_.touchdown_position() = {td.position.x(), td.position.y(), td.position.z()};
       modification_msg_.touchdown_yaw(td.yaw);
     }
-    if (touchdown || command_tick >= last_modification_tick_ + modification_period_ticks_)
+    // Every modification_period on ticks divisible by it (the mpc_stabilizer in lockstep
+    // waits for the one of its solve's tick), and at each touchdown.
+    if (touchdown || command_tick % modification_period_ticks_ == 0)
       publish_modification(command_tick, m.stamp_ns());
     const int64_t us = (bus::monotonic_ns() - begin_ns) / 1000;
     if (us > compute_us_max_.load(std::memory_order_relaxed)) compute_us_max_.store(us);
@@ -335,6 +389,8 @@ class LocalStabilizerIkNode {
   void update_health() {
     std::lock_guard<std::mutex> lock(mutex_);
     const int64_t now = bus::monotonic_ns();
+    if (deferred_valid_ && static_cast<double>(now - deferred_since_ns_) * 1e-9 > config_.lockstep_wait_s)
+      answer_deferred(true);
     if (!have_commanded_) {
       ctx_.health().set_state(bus::HealthState::kOk, "waiting for the first sensor sample");
     } else if (static_cast<double>(now - last_sample_ns_) * 1e-9 > config_.sensors_stale_s) {
@@ -371,6 +427,7 @@ class LocalStabilizerIkNode {
   std::atomic<int64_t>& plans_accepted_;
   std::atomic<int64_t>& plans_refused_;
   std::atomic<int64_t>& touchdowns_;
+  std::atomic<int64_t>& lockstep_waits_timed_out_;
   std::atomic<int64_t>& compute_us_max_;
   std::atomic<int64_t>& stabilizer_accepted_;
   std::atomic<int64_t>& stabilizer_rejected_;  // by the translator or the modification's queue
@@ -391,6 +448,11 @@ class LocalStabilizerIkNode {
   bool have_commanded_ = false;
   uint64_t last_state_tick_ = 0;
   uint64_t last_modification_tick_ = 0;
+  bool stabilizer_seen_ = false;  // a stabilizer output was accepted
+  uint64_t last_apply_tick_ = 0;  // the newest accepted output's apply_tick
+  lola_msgs::msg::SensorState deferred_{};  // lockstep: a sample waiting for its inputs
+  bool deferred_valid_ = false;
+  int64_t deferred_since_ns_ = 0;
   int64_t last_sample_ns_ = 0;
   int64_t last_problem_ns_ = -(1LL << 62);
   std::array<char, 200> last_problem_{};

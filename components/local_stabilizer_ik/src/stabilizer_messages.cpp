@@ -33,9 +33,14 @@ bool estimate_inclination(const lola_msgs::msg::InclinationEstimate& e, uint64_t
                           uint64_t max_age_ticks, Eigen::Vector2d& inclination,
                           Eigen::Vector2d& inclination_rate) {
   if (!e.valid() || e.tick() > sensor_tick || sensor_tick - e.tick() > max_age_ticks) return false;
-  const Eigen::Vector2d phi(e.state_y()[1], e.state_x()[1]);
-  const Eigen::Vector2d rate(e.state_y()[3], e.state_x()[3]);
-  if (!phi.allFinite() || !rate.allFinite()) return false;
+  // The T frame's [sagittal, lateral] lean back to the world's [about x, about y] (the IDL).
+  const double c = std::cos(e.frame_yaw()), s = std::sin(e.frame_yaw());
+  const auto to_world = [c, s](double sagittal, double lateral) {
+    return Eigen::Vector2d(-(sagittal * s + lateral * c), sagittal * c - lateral * s);
+  };
+  const Eigen::Vector2d phi = to_world(e.state_x()[1], e.state_y()[1]);
+  const Eigen::Vector2d rate = to_world(e.state_x()[3], e.state_y()[3]);
+  if (!std::isfinite(e.frame_yaw()) || !phi.allFinite() || !rate.allFinite()) return false;
   inclination = phi;
   inclination_rate = rate;
   return true;

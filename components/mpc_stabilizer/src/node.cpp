@@ -6,12 +6,16 @@
 //                                                            period_ticks-th tick starts a solve
 //   in   rt/lola/plan                  WalkingPlan           w_id (PlanFollower at the apply tick)
 //   in   rt/lola/control/modification  ExecutedModification  executed Delta x_com, foot offsets
+//   in   rt/lola/estimate              InclinationEstimate   observer: phi, phidot, z, zdot, d
+//                                                            (the hal's phi_m when stale)
 //   out  rt/lola/stabilizer            StabilizerOutput      Gamma, u_x, u_y for apply_tick = tick + L
 //   out  rt/lola/health                Health                state, counters, solve time
-// A solve runs on the receive thread of the sensor sample that starts it (ticks divisible by
-// period_ticks), so in lockstep the output of tick k depends only on the inputs up to k.
-// The observer's rt/lola/estimate is not read yet: the state is the hal's phi_m, phidot_m
-// with z at the static compression.
+// A solve runs on the receive thread of the input that completes it: the sensor sample of a
+// tick divisible by period_ticks, and in lockstep, while an observer (a local stabilizer) is
+// matched, also its estimate of that tick (its control/modification of that tick), at most
+// lockstep_wait_s later; so a lockstep run does not depend on the processes' timing.
+// Without a fresh estimate the state is the hal's phi_m, phidot_m with z at the static
+// compression.
 #include "node.hpp"
 
 #include <chrono>
@@ -24,6 +28,7 @@
 #include "lola/bus/periodic.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
+#include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
 #include "lola_msgs/msg/SensorStatePubSubTypes.h"
 #include "lola_msgs/msg/StabilizerOutputPubSubTypes.h"
 #include "lola_msgs/msg/WalkingPlanPubSubTypes.h"
@@ -45,7 +50,9 @@ class MpcStabilizerNode {
         solves_(ctx.health().counter("solves")),
         solve_us_max_(ctx.health().counter("solve_us_max")),
         samples_without_plan_(ctx.health().counter("samples_without_plan")),
-        plans_refused_(ctx.health().counter("plans_refused")) {
+        plans_refused_(ctx.health().counter("plans_refused")),
+        estimates_used_(ctx.health().counter("estimates_used")),
+        lockstep_waits_timed_out_(ctx.health().counter("lockstep_waits_timed_out")) {
     message_.u_x().reserve(512);
     message_.u_y().reserve(512);
     const char* profile = config.time_mode == "lockstep" ? bus::profiles::kStream : bus::profiles::kStreamLatest;
@@ -54,6 +61,9 @@ class MpcStabilizerNode {
     modification_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::ExecutedModificationPubSubType>>(
         ctx.participant(), bus::topics::kModification,
         [this](const lola_msgs::msg::ExecutedModification& m) { on_modification(m); });
+    estimate_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType>>(
+        ctx.participant(), bus::topics::kEstimate,
+        [this](const lola_msgs::msg::InclinationEstimate& m) { on_estimate(m); }, profile);
     sensors_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>>(
         ctx.participant(), bus::topics::kSensors,
         [this](const lola_msgs::msg::SensorState& m) { on_sensors(m); }, profile);
@@ -64,6 +74,7 @@ class MpcStabilizerNode {
 
   ~MpcStabilizerNode() {
     sensors_in_.reset();
+    estimate_in_.reset();
     modification_in_.reset();
     plan_in_.reset();
   }
@@ -74,8 +85,11 @@ class MpcStabilizerNode {
       if (ctx_.shutdown().wait_for(5ms)) return 0;
     }
     ctx_.announce_ready();
-    while (!ctx_.shutdown().wait_for(100ms)) {
+    while (!ctx_.shutdown().wait_for(10ms)) {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (deferred_valid_ &&
+          static_cast<double>(bus::monotonic_ns() - deferred_since_ns_) * 1e-9 > config_.lockstep_wait_s)
+        solve_deferred(true);
       ctx_.health().set_state(bus::HealthState::kOk, std::string("mode ") + mode_name(stabilizer_.mode()));
       ctx_.health().set_tick(last_tick_);
     }
@@ -110,12 +124,62 @@ class MpcStabilizerNode {
     input_.com_offset = com;
     input_.com_velocity_offset = rate;
     input_.foot_offsets = feet;
+    have_modification_ = true;
+    modification_tick_ = std::max(modification_tick_, m.tick());
+    solve_deferred(false);
+  }
+
+  void on_estimate(const lola_msgs::msg::InclinationEstimate& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (have_estimate_ && m.tick() < estimate_.tick()) return;  // overtaken
+    estimate_ = m;
+    have_estimate_ = true;
+    solve_deferred(false);
+  }
+
+  // Lockstep: the estimate and the executed modification of `tick` are there (once their
+  // writers have published at all).
+  bool inputs_ready(uint64_t tick) const {
+    if (config_.time_mode != "lockstep") return true;
+    if (estimate_in_->matched() > 0 && (!have_estimate_ || estimate_.tick() < tick)) return false;
+    // The local stabilizer publishes its modification on ticks divisible by the period from
+    // its first period on.
+    if (modification_in_->matched() > 0 && tick >= static_cast<uint64_t>(config_.period_ticks) &&
+        (!have_modification_ || modification_tick_ < tick))
+      return false;
+    return true;
+  }
+
+  void solve_deferred(bool timed_out) {
+    if (!deferred_valid_ || (!timed_out && !inputs_ready(deferred_.tick()))) return;
+    if (timed_out) {
+      ++lockstep_waits_timed_out_;
+      log::warn("tick ", deferred_.tick(), ": no estimate / modification after ", config_.lockstep_wait_s,
+                " s: solving without");
+    }
+    deferred_valid_ = false;
+    solve(deferred_);
   }
 
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const uint64_t tick = m.tick();
     if (tick % static_cast<uint64_t>(config_.period_ticks) != 0 || (solved_once_ && tick <= last_tick_)) return;
+    if (deferred_valid_) {
+      if (deferred_.tick() == tick) return;  // a redelivery of the waiting sample
+      solve_deferred(true);
+    }
+    if (!inputs_ready(tick)) {
+      deferred_ = m;
+      deferred_valid_ = true;
+      deferred_since_ns_ = bus::monotonic_ns();
+      return;
+    }
+    solve(m);
+  }
+
+  void solve(const lola_msgs::msg::SensorState& m) {
+    const uint64_t tick = m.tick();
     if ((m.valid() & valid::VALID_IMU) == 0) return;
     const Eigen::Vector2d incl(m.inclination()[0], m.inclination()[1]);
     const Eigen::Vector2d rate(m.inclination_rate()[0], m.inclination_rate()[1]);
@@ -130,6 +194,25 @@ class MpcStabilizerNode {
     input_.inclination_rate = rate;
     input_.z = {NAN, NAN};
     input_.zd = {0.0, 0.0};
+    input_.disturbance = {0.0, 0.0};
+    const auto stale = static_cast<uint64_t>(std::llround(config_.estimate_stale_s / pattern::kTickPeriodS));
+    if (have_estimate_ && estimate_.valid() && estimate_.tick() <= tick && tick - estimate_.tick() <= stale) {
+      const auto& sx = estimate_.state_x();
+      const auto& sy = estimate_.state_y();
+      const double yaw = estimate_.frame_yaw();
+      const Eigen::Vector2d phi = world_inclination(sx[1], sy[1], yaw);
+      const Eigen::Vector2d phid = world_inclination(sx[3], sy[3], yaw);
+      if (phi.allFinite() && phid.allFinite() && std::isfinite(sx[0] + sx[2] + sy[0] + sy[2] + sx[4] + sy[4])) {
+        input_.inclination = phi;
+        input_.inclination_rate = phid;
+        // z, zdot, d per direction: the observer's frame heads along the feet's mean yaw,
+        // the horizon's along the stance foot's; the difference is ignored.
+        input_.z = {sx[0], sy[0]};
+        input_.zd = {sx[2], sy[2]};
+        input_.disturbance = {sx[4], sy[4]};
+        ++estimates_used_;
+      }
+    }
     const int64_t begin = bus::monotonic_ns();
     const StabilizerResult& r = stabilizer_.solve(input_, plans_.active());
     const double solve_ms = static_cast<double>(bus::monotonic_ns() - begin) * 1e-6;
@@ -173,11 +256,21 @@ class MpcStabilizerNode {
   std::atomic<int64_t>& solve_us_max_;
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& plans_refused_;
+  std::atomic<int64_t>& estimates_used_;
+  std::atomic<int64_t>& lockstep_waits_timed_out_;
   lola_msgs::msg::StabilizerOutput message_{};
+  lola_msgs::msg::InclinationEstimate estimate_{};
+  bool have_estimate_ = false;
+  bool have_modification_ = false;
+  uint64_t modification_tick_ = 0;
+  lola_msgs::msg::SensorState deferred_{};  // lockstep: a solve waiting for its inputs
+  bool deferred_valid_ = false;
+  int64_t deferred_since_ns_ = 0;
   uint64_t last_tick_ = 0;
   bool solved_once_ = false;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::ExecutedModificationPubSubType>> modification_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType>> estimate_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>> sensors_in_;
 };
 

@@ -52,6 +52,7 @@ void to_message(const Estimate& e, int64_t stamp_ns, lola_msgs::msg::Inclination
   m.tick(e.tick);
   m.stamp_ns(stamp_ns);
   m.valid(e.valid);
+  m.frame_yaw(e.frame.yaw);
   using RowMajor = Eigen::Matrix<double, 5, 5, Eigen::RowMajor>;
   Eigen::Map<State>(m.state_x().data()) = e.state[0];
   Eigen::Map<State>(m.state_y().data()) = e.state[1];

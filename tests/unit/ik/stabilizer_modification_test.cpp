@@ -556,14 +556,22 @@ TEST(StabilizerMessages, EstimateInclinationAxesAndStaleness) {
   lola_msgs::msg::InclinationEstimate e;
   e.tick(500);
   e.valid(true);
-  e.state_x()[1] = 0.02;  // sagittal phi: about W y
+  e.state_x()[1] = 0.02;  // sagittal phi: leaning forward
   e.state_x()[3] = -0.1;
-  e.state_y()[1] = -0.03;  // lateral phi: about W x
+  e.state_y()[1] = -0.03;  // lateral phi: leaning right, a positive angle about W x
   e.state_y()[3] = 0.2;
   Eigen::Vector2d phi(9.0, 9.0), rate(9.0, 9.0);
   ASSERT_TRUE(estimate_inclination(e, 503, 5, phi, rate));
-  EXPECT_EQ(phi, Eigen::Vector2d(-0.03, 0.02));  // [about x, about y], as SensorInput
-  EXPECT_EQ(rate, Eigen::Vector2d(0.2, -0.1));
+  EXPECT_NEAR(phi.x(), 0.03, 1e-15);  // [about x, about y], as SensorInput
+  EXPECT_NEAR(phi.y(), 0.02, 1e-15);
+  EXPECT_NEAR(rate.x(), -0.2, 1e-15);
+  EXPECT_NEAR(rate.y(), -0.1, 1e-15);
+  // Heading 90 degrees: the frame's forward lean is a lean towards world +y (about x < 0).
+  e.frame_yaw(M_PI / 2);
+  ASSERT_TRUE(estimate_inclination(e, 503, 5, phi, rate));
+  EXPECT_NEAR(phi.x(), -0.02, 1e-12);
+  EXPECT_NEAR(phi.y(), 0.03, 1e-12);  // leaning right of a frame facing +y: towards +x
+  e.frame_yaw(0.0);
   phi = rate = Eigen::Vector2d(9.0, 9.0);
   EXPECT_FALSE(estimate_inclination(e, 506, 5, phi, rate));  // stale
   EXPECT_FALSE(estimate_inclination(e, 499, 5, phi, rate));  // from the future (device reset)

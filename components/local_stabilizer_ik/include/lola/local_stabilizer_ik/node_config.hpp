@@ -24,6 +24,13 @@ struct NodeConfig {
   // The observer's estimate (rt/lola/estimate) replaces the hal's phi_m when it is valid and
   // its tick at most this far behind the sensors' tick [s].
   double estimate_stale_s = 0.005;
+  // Lockstep only: the mpc_stabilizer's period_ticks and apply_delay_ticks. While it is
+  // matched, a sample whose command tick is one of its apply ticks waits for that output, and
+  // while an observer is matched a sample waits for the estimate of its tick, so a run does
+  // not depend on timing; at most lockstep_wait_s, then it is answered without (counted).
+  int stabilizer_period_ticks = 20;  // [ticks]
+  int stabilizer_delay_ticks = 4;    // [ticks]
+  double lockstep_wait_s = 0.1;
   template <class V>
   void visit(V& v) {
     algorithm.visit(v);
@@ -33,6 +40,9 @@ struct NodeConfig {
     v.field("modification_period_s", modification_period_s, "[s]", config::Range{0.001, 10.0});
     v.field("sensors_stale_s", sensors_stale_s, "[s]", config::Range{0.002, 10.0});
     v.field("estimate_stale_s", estimate_stale_s, "[s]", config::Range{0.0, 1.0});
+    v.field("stabilizer_period_ticks", stabilizer_period_ticks, "[ticks]", config::Range{1, 1000});
+    v.field("stabilizer_delay_ticks", stabilizer_delay_ticks, "[ticks]", config::Range{0, 1000});
+    v.field("lockstep_wait_s", lockstep_wait_s, "[s]", config::Range{0.001, 10.0});
   }
 };
 

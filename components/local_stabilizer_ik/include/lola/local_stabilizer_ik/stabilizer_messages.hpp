@@ -21,9 +21,10 @@ const char* from_message(const lola_msgs::msg::StabilizerOutput& message,
                          StabilizerCommand& command);
 
 /// The observer's inclination [about W x (lateral), about W y (sagittal)] [rad] and its rate
-/// [rad/s] in SensorInput's order (lola/model/inclination.hpp's signs), from an estimate of
-/// state_x = sagittal [z, phi about y, zdot, phidot, d] and state_y = lateral [z, phi about
-/// x, ...]: inclination = (state_y[1], state_x[1]), rate = (state_y[3], state_x[3]). True
+/// [rad/s] in SensorInput's order (lola/model/inclination.hpp's signs), from an estimate's
+/// sagittal and lateral lean in its T frame (state_x[1], state_y[1], rates [3]; the
+/// InclinationEstimate IDL): about x = -(phi_x s + phi_y c), about y = phi_x c - phi_y s with
+/// c, s of frame_yaw. True
 /// if `estimate` is valid, those four numbers are finite and its tick is in
 /// [sensor_tick - max_age_ticks, sensor_tick]; otherwise false and the outputs untouched
 /// (the caller keeps the hal's phi_m).

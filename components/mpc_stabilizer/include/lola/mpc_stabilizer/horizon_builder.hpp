@@ -52,6 +52,13 @@ inline double direction_inclination(const Eigen::Vector2d& inclination, const TF
   return frame.axis(d).dot(Eigen::Vector2d(inclination[1], -inclination[0]));
 }
 
+/// The inverse: the world inclination [about x, about y] of a lean of `sagittal` along and
+/// `lateral` to the left of the heading `yaw` [rad].
+inline Eigen::Vector2d world_inclination(double sagittal, double lateral, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {-(sagittal * s + lateral * c), sagittal * c - lateral * s};
+}
+
 /// The model's masses (from the robot model: M total, m_f one foot).
 struct MassSplit {
   double total = 60.0;  // M [kg]

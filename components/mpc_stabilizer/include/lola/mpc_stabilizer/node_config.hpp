@@ -16,6 +16,7 @@ struct NodeConfig {
   // local_stabilizer_ik's body_mass_ratio) and M the total mass, from the robot files.
   std::string foot_mass_link = "l_foot";
   double estimate_stale_s = 0.005;     // an older estimate: use the hal's phi_m instead [s]
+  double lockstep_wait_s = 0.1;        // lockstep: wait this long for a solve's inputs [s]
   template <class V>
   void visit(V& v) {
     algorithm.visit(v);
@@ -23,6 +24,7 @@ struct NodeConfig {
     v.field("period_ticks", period_ticks, "solve period [ticks]", config::Range{1, 1000});
     v.field("foot_mass_link", foot_mass_link, "link whose subtree is the model's foot mass");
     v.field("estimate_stale_s", estimate_stale_s, "[s]", config::Range{0.0, 1.0});
+    v.field("lockstep_wait_s", lockstep_wait_s, "[s]", config::Range{0.001, 10.0});
   }
 };
 
