@@ -92,29 +92,36 @@ Eigen::Vector2d PredictionModel::evaluate(const Eigen::Vector4d& st, const Model
   Eigen::Matrix<double, 1, 3> dtotal_mass[3];
   for (auto& v : dtotal_mass) v.setZero();
   ContactState cs;
+  const bool two = p_.contact_half_span > 0.0;
   for (int i = 0; i < 2; ++i) {
     const MassTerms& tf = t[1 + i];
-    const double dz = st[0] + tf.a;
-    const double dzd = zd + tf.va + w * tf.b;
-    const double force = -k * (dz - p_.contact_rest_length) - dc * dzd;
-    if (force <= 0.0) continue;
-    cs.active[i] = true;
-    cs.force[i] = force;
-    total += force;
-    r0 += force;
-    r1 += force * tf.b;
-    if constexpr (kPartials) {
-      // d lambda / d[z, phi, zdot, phidot] and / d(x, xd, xdd) of this foot.
-      const Eigen::Matrix<double, 1, 4> dl(-k, -k * tf.b - dc * (tf.vb - w * tf.a), -dc, -dc * tf.b);
-      const Eigen::Matrix<double, 1, 3> dlm(k * s + dc * w * c, dc * s, 0.0);
-      dr_state.row(0) += dl;
-      dr_state.row(1) += tf.b * dl;
-      dr_state(1, 1) += force * (-tf.a);  // d b / d phi = -a
-      dr_mass[1 + i].row(0) += dlm;
-      dr_mass[1 + i].row(1) += tf.b * dlm;
-      dr_mass[1 + i](1, 0) += force * (-c);  // d b / d x = -c
-      dtotal_state += dl;
-      dtotal_mass[1 + i] += dlm;
+    for (int j = 0; j < (two ? 2 : 1); ++j) {
+      // The contact point at x_i + delta: a and b shift, their rates do not.
+      const double delta = two ? (j == 0 ? -p_.contact_half_span : p_.contact_half_span) : 0.0;
+      const double a = tf.a - delta * s, b = tf.b - delta * c;
+      const double dz = st[0] + a;
+      const double dzd = zd + tf.va + w * b;
+      const double force = -k * (dz - p_.contact_rest_length) - dc * dzd;
+      if (force <= 0.0) continue;
+      cs.active[i] = true;
+      cs.points = static_cast<uint8_t>(cs.points | (1u << (2 * i + j)));
+      cs.force[i] += force;
+      total += force;
+      r0 += force;
+      r1 += force * b;
+      if constexpr (kPartials) {
+        // d lambda / d[z, phi, zdot, phidot] and / d(x, xd, xdd) of this foot.
+        const Eigen::Matrix<double, 1, 4> dl(-k, -k * b - dc * (tf.vb - w * a), -dc, -dc * b);
+        const Eigen::Matrix<double, 1, 3> dlm(k * s + dc * w * c, dc * s, 0.0);
+        dr_state.row(0) += dl;
+        dr_state.row(1) += b * dl;
+        dr_state(1, 1) += force * (-a);  // d b / d phi = -a
+        dr_mass[1 + i].row(0) += dlm;
+        dr_mass[1 + i].row(1) += b * dlm;
+        dr_mass[1 + i](1, 0) += force * (-c);  // d b / d x = -c
+        dtotal_state += dl;
+        dtotal_mass[1 + i] += dlm;
+      }
     }
   }
 

@@ -28,7 +28,7 @@ std::vector<int> branches(const MpcSolver& solver, const Horizon& h, const std::
     ContactState c;
     solver.model().acceleration(solver.trajectory()[static_cast<std::size_t>(k)].head<4>(),
                                 solver.applied_inputs(h, k, u[static_cast<std::size_t>(k)], p), &c);
-    out.push_back((c.active[0] ? 1 : 0) + (c.active[1] ? 2 : 0) + (c.saturated ? 4 : 0));
+    out.push_back(c.points + (c.saturated ? 16 : 0));
   }
   return out;
 }

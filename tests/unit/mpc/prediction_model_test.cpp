@@ -18,6 +18,19 @@ ModelInputs standing_inputs(double x0 = 0.0, double x1 = 0.0) {
   return in;
 }
 
+TEST(PredictionModel, AFiniteFootHoldsALeanThatAPointFootCannot) {
+  ModelParameters p = test::test_model();
+  p.stabilization_kp = p.stabilization_kd = 0.0;  // no T_s: only the contacts hold it
+  const PredictionModel point(p);
+  p.contact_half_span = 0.11;
+  const PredictionModel finite(p);
+  const Eigen::Vector4d lean(test::static_z(p), 0.005, 0.0, 0.0);
+  EXPECT_GT(point.acceleration(lean, standing_inputs())[1], 0.0);  // falls further
+  ContactState contacts;
+  EXPECT_LT(finite.acceleration(lean, standing_inputs(), &contacts)[1], 0.0);  // rights itself
+  EXPECT_EQ(contacts.points, 0b1111);  // heel and toe of both feet still on the ground
+}
+
 TEST(PredictionModel, StandsStillAtItsStaticCompression) {
   const ModelParameters p = test::test_model();
   const PredictionModel model(p);
@@ -85,7 +98,7 @@ Sample random_sample(std::mt19937& rng, const ModelParameters& p) {
 }
 
 bool same_branch(const ContactState& a, const ContactState& b) {
-  return a.active == b.active && a.saturated == b.saturated;
+  return a.points == b.points && a.saturated == b.saturated;
 }
 
 // Central difference of qddot along one perturbation; false if the branch changes.
@@ -109,8 +122,14 @@ void expect_close(const Eigen::Vector2d& analytic, const Eigen::Vector2d& numeri
       << what << ": analytic " << analytic.transpose() << " numeric " << numeric.transpose();
 }
 
-TEST(PredictionModel, PartialsMatchCentralFiniteDifferences) {
-  const ModelParameters p = test::test_model();
+class PredictionModelPartials : public ::testing::TestWithParam<double> {};
+
+// One contact per foot (the paper) and a finite foot (two contacts per foot).
+INSTANTIATE_TEST_SUITE_P(ContactSpan, PredictionModelPartials, ::testing::Values(0.0, 0.11));
+
+TEST_P(PredictionModelPartials, MatchCentralFiniteDifferences) {
+  ModelParameters p = test::test_model();
+  p.contact_half_span = GetParam();
   const PredictionModel model(p);
   std::mt19937 rng(5);
   int checked = 0, saturated = 0, single = 0;

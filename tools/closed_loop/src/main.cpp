@@ -233,7 +233,10 @@ int run(const Files& files) {
     double t = 0, ux = 0, uy = 0, d = 0;
     if (std::sscanf(files.u_probes.substr(at, end - at).c_str(), "%lf:%lf:%lf:%lf", &t, &ux, &uy, &d) != 4 || d <= 0.0 || t <= 0.0)
       throw std::invalid_argument("--u-probes: '" + files.u_probes.substr(at, end - at) + "' is not T_S:UX:UY:DURATION_S");
-    probes.push_back({static_cast<uint64_t>(std::llround(t / pattern::kTickPeriodS)), {ux, uy}, d});
+    const auto tick = static_cast<uint64_t>(std::llround(t / pattern::kTickPeriodS));
+    if ((tick - 4) % 20 != 0)
+      throw std::invalid_argument("--u-probes: " + std::to_string(t) + " s is not on the 20 ms grid of apply ticks (k + 4, k divisible by 20)");
+    probes.push_back({tick, {ux, uy}, d});
     at = end + 1;
   }
   std::sort(probes.begin(), probes.end(), [](const Probe& a, const Probe& b) { return a.tick < b.tick; });
@@ -349,23 +352,32 @@ int run(const Files& files) {
     }
     // --u-probes: a CoM acceleration modification of known size (T frame) from a tick on,
     // through the local_stabilizer_ik's modification, with a prediction window at it: the
-    // model's response to u against the simulator's.
-    if (next_probe < probes.size() && k + 4 == probes[next_probe].tick && !stabilizing) {
-      const Probe& pr = probes[next_probe++];
+    // model's response to u against the simulator's. Commands go every 20 ms from the start
+    // (u = 0 outside the probes), as the mpc_stabilizer sends them, so the modification is
+    // faded in and stays fresh.
+    if (!probes.empty() && !stabilizing && k % 20 == 0) {
       local_stabilizer_ik::StabilizerCommand c;
       c.tick = k;
-      c.apply_tick = pr.tick;
+      c.apply_tick = k + 4;
       c.plan_revision = plan.revision;
       c.mode = local_stabilizer_ik::StabilizerMode::kMpc;
       c.u_step_s = 0.003;
-      c.u_x_count = c.u_y_count = 400;
-      for (int i = 0; i < 400; ++i) {
-        const bool on = i * 0.003 < pr.duration_s;
-        c.u_x[static_cast<std::size_t>(i)] = on ? pr.u.x() : 0.0;
-        c.u_y[static_cast<std::size_t>(i)] = on ? pr.u.y() : 0.0;
+      c.u_x_count = c.u_y_count = 300;
+      for (int i = 0; i < 300; ++i) {
+        const auto t = static_cast<double>(c.apply_tick) * pattern::kTickPeriodS + i * c.u_step_s;
+        Eigen::Vector2d u = Eigen::Vector2d::Zero();
+        for (const Probe& pr : probes) {
+          const double begin = static_cast<double>(pr.tick) * pattern::kTickPeriodS;
+          if (t >= begin && t < begin + pr.duration_s) u += pr.u;
+        }
+        c.u_x[static_cast<std::size_t>(i)] = u.x();
+        c.u_y[static_cast<std::size_t>(i)] = u.y();
       }
       if (modification.offer(c) == local_stabilizer_ik::StabilizerModification::Offer::kRejected)
         throw std::runtime_error(std::string("u probe refused: ") + modification.problem());
+    }
+    if (next_probe < probes.size() && k + 4 == probes[next_probe].tick && !stabilizing) {
+      const Probe& pr = probes[next_probe++];
       window_ticks.insert(window_ticks.begin() + static_cast<std::ptrdiff_t>(next_window), k);
       window_push.insert(window_push.begin() + static_cast<std::ptrdiff_t>(next_window), pr.u);
       bump_u = pr.u;
@@ -373,6 +385,11 @@ int run(const Files& files) {
     }
     if (next_window < window_ticks.size() && k == window_ticks[next_window]) {
       ++next_window;
+      // One window per tick (a probe and a planned window may coincide: the first wins).
+      while (next_window < window_ticks.size() && window_ticks[next_window] <= k) {
+        window_ticks.erase(window_ticks.begin() + static_cast<std::ptrdiff_t>(next_window));
+        window_push.erase(window_push.begin() + static_cast<std::ptrdiff_t>(next_window));
+      }
       mpc_stabilizer::StabilizerInput truth_input;
       truth_input.tick = k;
       truth_input.inclination = sim.truth().inclination;

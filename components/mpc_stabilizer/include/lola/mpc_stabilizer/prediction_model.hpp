@@ -9,7 +9,8 @@
 // positive phi moving points above the origin towards +x (so a body that falls forward has
 // phi > 0). A point r = (x, zeta) of the T frame is at (eq. (4))
 //   p = (x cos(phi) + zeta sin(phi),  z - x sin(phi) + zeta cos(phi))
-// in the inertial frame. Each foot has one point contact at its point (eq. (3)):
+// in the inertial frame. Each foot has one point contact at its point (eq. (3)), or with
+// contact_half_span > 0 two, at x_i +- span (a finite foot: its heel and toe):
 //   dz_i = z - x_i sin(phi) + zeta_i cos(phi),
 //   lambda_i = max(0, -k_c (dz_i - z_0) - d_c d/dt dz_i)          (vertical, unilateral)
 // and the local stabilization acts as a torque on phi (eq. (5)'s T_s):
@@ -43,6 +44,9 @@ struct ModelParameters {
   double contact_stiffness = 1.0e5;    // k_c per foot contact [N/m]
   double contact_damping = 3.0e3;      // d_c per foot contact [N s/m]
   double contact_rest_length = 0.0;    // z_0: a contact engages below it [m]
+  // 0: one contact at the foot's point (the paper); > 0: two, at +-this along the direction
+  // (heel and toe, or the sole's edges), each with k_c, d_c: a finite foot [m].
+  double contact_half_span = 0.0;
   double stabilization_kp = 800.0;     // K_p of T_s [N m/rad]
   double stabilization_kd = 150.0;     // K_d of T_s [N m s/rad]
   double stabilization_lever = 0.08;   // d_edge: |T_s| <= d_edge * sum(lambda) [m]
@@ -55,6 +59,8 @@ struct ModelParameters {
     v.field("contact_stiffness", contact_stiffness, "k_c [N/m]", config::Range{1.0, 1e8});
     v.field("contact_damping", contact_damping, "d_c [N s/m]", config::Range{0.0, 1e6});
     v.field("contact_rest_length", contact_rest_length, "z_0 [m]", config::Range{-0.1, 0.1});
+    v.field("contact_half_span", contact_half_span, "contacts at +-this per foot, 0: one [m]",
+            config::Range{0.0, 0.5});
     v.field("stabilization_kp", stabilization_kp, "K_p [N m/rad]", config::Range{0.0, 1e6});
     v.field("stabilization_kd", stabilization_kd, "K_d [N m s/rad]", config::Range{0.0, 1e5});
     v.field("stabilization_lever", stabilization_lever, "d_edge [m]", config::Range{0.0, 1.0});
@@ -88,8 +94,9 @@ struct ModelPartials {
 
 /// Which branch the model was in (contacts, saturation) and its forces.
 struct ContactState {
-  std::array<bool, 2> active{false, false};
-  std::array<double, 2> force{0.0, 0.0};  // lambda_i [N]
+  std::array<bool, 2> active{false, false};  // any contact of the foot
+  std::array<double, 2> force{0.0, 0.0};     // lambda of the foot (sum of its contacts) [N]
+  uint8_t points = 0;                        // bit 2 i + j: contact j of foot i active
   double stabilization_torque = 0.0;      // T_s [N m]
   bool saturated = false;
   double total_force() const { return force[0] + force[1]; }
