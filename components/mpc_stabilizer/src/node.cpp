@@ -121,9 +121,10 @@ class MpcStabilizerNode {
       log::warn("control/modification of tick ", m.tick(), ": non-finite offsets, ignored");
       return;
     }
-    input_.com_offset = com;
-    input_.com_velocity_offset = rate;
-    input_.foot_offsets = feet;
+    // Kept by tick: a solve takes the newest of its tick or before (in lockstep the local
+    // stabilizer may already have published a later one, e.g. at a touchdown).
+    ModificationSample& slot = modifications_[m.tick() % kHistory];
+    slot = {m.tick(), com, rate, feet, true};
     have_modification_ = true;
     modification_tick_ = std::max(modification_tick_, m.tick());
     solve_deferred(false);
@@ -131,8 +132,10 @@ class MpcStabilizerNode {
 
   void on_estimate(const lola_msgs::msg::InclinationEstimate& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (have_estimate_ && m.tick() < estimate_.tick()) return;  // overtaken
-    estimate_ = m;
+    // Kept by tick: in lockstep the observer can be a few ticks ahead of a solve.
+    estimates_[m.tick() % kHistory] = m;
+    estimate_slot_used_[m.tick() % kHistory] = true;
+    if (!have_estimate_ || m.tick() > estimate_tick_) estimate_tick_ = m.tick();
     have_estimate_ = true;
     solve_deferred(false);
   }
@@ -141,7 +144,7 @@ class MpcStabilizerNode {
   // writers have published at all).
   bool inputs_ready(uint64_t tick) const {
     if (config_.time_mode != "lockstep") return true;
-    if (estimate_in_->matched() > 0 && (!have_estimate_ || estimate_.tick() < tick)) return false;
+    if (estimate_in_->matched() > 0 && (!have_estimate_ || estimate_tick_ < tick)) return false;
     // The local stabilizer publishes its modification on ticks divisible by the period from
     // its first period on.
     if (modification_in_->matched() > 0 && tick >= static_cast<uint64_t>(config_.period_ticks) &&
@@ -195,11 +198,22 @@ class MpcStabilizerNode {
     input_.z = {NAN, NAN};
     input_.zd = {0.0, 0.0};
     input_.disturbance = {0.0, 0.0};
+    // The executed modification and the estimate of this tick or the newest before it.
+    const ModificationSample* mod = nullptr;
+    for (const ModificationSample& c : modifications_)
+      if (c.valid && c.tick <= tick && (!mod || c.tick > mod->tick)) mod = &c;
+    input_.com_offset = mod ? mod->com : Eigen::Vector2d::Zero();
+    input_.com_velocity_offset = mod ? mod->rate : Eigen::Vector2d::Zero();
+    input_.foot_offsets = mod ? mod->feet : std::array<Eigen::Vector3d, 2>{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    const lola_msgs::msg::InclinationEstimate* est = nullptr;
+    for (std::size_t i = 0; i < kHistory; ++i)
+      if (estimate_slot_used_[i] && estimates_[i].tick() <= tick && (!est || estimates_[i].tick() > est->tick()))
+        est = &estimates_[i];
     const auto stale = static_cast<uint64_t>(std::llround(config_.estimate_stale_s / pattern::kTickPeriodS));
-    if (have_estimate_ && estimate_.valid() && estimate_.tick() <= tick && tick - estimate_.tick() <= stale) {
-      const auto& sx = estimate_.state_x();
-      const auto& sy = estimate_.state_y();
-      const double yaw = estimate_.frame_yaw();
+    if (est && est->valid() && tick - est->tick() <= stale) {
+      const auto& sx = est->state_x();
+      const auto& sy = est->state_y();
+      const double yaw = est->frame_yaw();
       const Eigen::Vector2d phi = world_inclination(sx[1], sy[1], yaw);
       const Eigen::Vector2d phid = world_inclination(sx[3], sy[3], yaw);
       if (phi.allFinite() && phid.allFinite() && std::isfinite(sx[0] + sx[2] + sy[0] + sy[2] + sx[4] + sy[4])) {
@@ -259,7 +273,17 @@ class MpcStabilizerNode {
   std::atomic<int64_t>& estimates_used_;
   std::atomic<int64_t>& lockstep_waits_timed_out_;
   lola_msgs::msg::StabilizerOutput message_{};
-  lola_msgs::msg::InclinationEstimate estimate_{};
+  static constexpr std::size_t kHistory = 64;  // ticks of estimates and modifications kept
+  struct ModificationSample {
+    uint64_t tick = 0;
+    Eigen::Vector2d com = Eigen::Vector2d::Zero(), rate = Eigen::Vector2d::Zero();
+    std::array<Eigen::Vector3d, 2> feet{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    bool valid = false;
+  };
+  std::array<ModificationSample, kHistory> modifications_{};
+  std::array<lola_msgs::msg::InclinationEstimate, kHistory> estimates_{};
+  std::array<bool, kHistory> estimate_slot_used_{};
+  uint64_t estimate_tick_ = 0;
   bool have_estimate_ = false;
   bool have_modification_ = false;
   uint64_t modification_tick_ = 0;

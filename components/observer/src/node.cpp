@@ -149,8 +149,13 @@ class ObserverNode {
       note_problem("control/modification not finite");
       return;
     }
-    offsets_[0] = o.head<3>();
-    offsets_[1] = o.tail<3>();
+    // Kept by tick; a sample of tick k uses the newest one before k: the local stabilizer
+    // publishes the modification of command tick k just before the device can reach k, so
+    // whether it is here at sample k would depend on timing (lockstep runs must not).
+    OffsetSample& slot = offset_history_[m.tick() % kOffsetHistory];
+    slot.tick = m.tick();
+    slot.offsets = {o.head<3>(), o.tail<3>()};
+    slot.valid = true;
     ++modifications_;
   }
 
@@ -174,6 +179,10 @@ class ObserverNode {
     plan.evaluate(plan.time_of(tick), sample_);
     from_message(m, sensors_);
     const int64_t restarts_before = observer_.restarts();
+    const OffsetSample* newest = nullptr;
+    for (const OffsetSample& c : offset_history_)
+      if (c.valid && c.tick < tick && (!newest || c.tick > newest->tick)) newest = &c;
+    if (newest) offsets_ = newest->offsets;
     const Estimate& e = observer_.step(sensors_, sample_, offsets_);
     if (observer_.restarts() != restarts_before) {
       ++restarts_;
@@ -241,6 +250,13 @@ class ObserverNode {
   pattern::PatternSample sample_;
   SensorInput sensors_;
   std::array<Eigen::Vector3d, 2> offsets_;
+  static constexpr std::size_t kOffsetHistory = 16;
+  struct OffsetSample {
+    uint64_t tick = 0;
+    std::array<Eigen::Vector3d, 2> offsets{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    bool valid = false;
+  };
+  std::array<OffsetSample, kOffsetHistory> offset_history_{};
   bus::Writer<lola_msgs::msg::InclinationEstimatePubSubType> estimate_out_;
   std::atomic<int64_t>& estimates_published_;
   std::atomic<int64_t>& estimates_invalid_;
