@@ -150,6 +150,7 @@ class LocalStabilizerIkNode {
     ctx_.health().set_state(bus::HealthState::kStarting, "waiting for a plan, sensors and the hal");
     while (!ready_to_command()) {
       if (ctx_.shutdown().wait_for(5ms)) return 0;
+      expire_deferred();  // e.g. the estimate of the first tick went out before we matched
     }
     ctx_.announce_ready();
     while (!ctx_.shutdown().wait_for(10ms))
@@ -386,11 +387,18 @@ class LocalStabilizerIkNode {
     last_problem_ns_ = bus::monotonic_ns();
   }
 
+  // A held-back sample whose input did not come within lockstep_wait_s is answered without.
+  void expire_deferred() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (deferred_valid_ &&
+        static_cast<double>(bus::monotonic_ns() - deferred_since_ns_) * 1e-9 > config_.lockstep_wait_s)
+      answer_deferred(true);
+  }
+
   void update_health() {
+    expire_deferred();
     std::lock_guard<std::mutex> lock(mutex_);
     const int64_t now = bus::monotonic_ns();
-    if (deferred_valid_ && static_cast<double>(now - deferred_since_ns_) * 1e-9 > config_.lockstep_wait_s)
-      answer_deferred(true);
     if (!have_commanded_) {
       ctx_.health().set_state(bus::HealthState::kOk, "waiting for the first sensor sample");
     } else if (static_cast<double>(now - last_sample_ns_) * 1e-9 > config_.sensors_stale_s) {

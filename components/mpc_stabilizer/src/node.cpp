@@ -83,13 +83,12 @@ class MpcStabilizerNode {
     ctx_.health().set_state(bus::HealthState::kStarting, "waiting for a plan and sensors");
     while (!ready()) {
       if (ctx_.shutdown().wait_for(5ms)) return 0;
+      expire_deferred();  // e.g. the estimate of the first tick went out before we matched
     }
     ctx_.announce_ready();
     while (!ctx_.shutdown().wait_for(10ms)) {
+      expire_deferred();
       std::lock_guard<std::mutex> lock(mutex_);
-      if (deferred_valid_ &&
-          static_cast<double>(bus::monotonic_ns() - deferred_since_ns_) * 1e-9 > config_.lockstep_wait_s)
-        solve_deferred(true);
       ctx_.health().set_state(bus::HealthState::kOk, std::string("mode ") + mode_name(stabilizer_.mode()));
       ctx_.health().set_tick(last_tick_);
     }
@@ -97,6 +96,14 @@ class MpcStabilizerNode {
   }
 
  private:
+  // A solve whose inputs did not come within lockstep_wait_s runs without them.
+  void expire_deferred() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (deferred_valid_ &&
+        static_cast<double>(bus::monotonic_ns() - deferred_since_ns_) * 1e-9 > config_.lockstep_wait_s)
+      solve_deferred(true);
+  }
+
   bool ready() {
     std::lock_guard<std::mutex> lock(mutex_);
     return plans_.has_plan() && sensors_in_->matched() > 0;

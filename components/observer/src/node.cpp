@@ -120,7 +120,9 @@ class ObserverNode {
  private:
   bool ready() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return published_ && sensors_in_->matched() > 0 && plan_in_->matched() > 0;
+    // An estimate from the filter, not only the "no plan" one: a lockstep scenario starts
+    // after READY, and the filter must start at the same tick in every run.
+    return published_ && stepped_once_ && sensors_in_->matched() > 0 && plan_in_->matched() > 0;
   }
 
   void on_plan(const lola_msgs::msg::WalkingPlan& m) {
@@ -164,7 +166,14 @@ class ObserverNode {
     std::lock_guard<std::mutex> lock(mutex_);
     last_sample_ns_ = begin_ns;
     const uint64_t tick = m.tick();
-    if (published_ && tick == last_tick_) return;  // a redelivery: answered already
+    if (published_ && tick == last_tick_ && stepped_last_) {
+      // A redelivery (a paused device repeats its tick): send the estimate again, for a
+      // consumer that matched after it went out and waits for this tick's estimate. (One
+      // answered without a plan is answered again with the plan once it is there: the
+      // filter starts at the same tick whatever the plan's arrival.)
+      estimate_out_.publish(estimate_msg_);
+      return;
+    }
     plans_.advance(tick);
     if (!plans_.has_plan()) {
       if (log::worth_logging(++samples_without_plan_))
@@ -173,6 +182,7 @@ class ObserverNode {
       none.tick = tick;
       none.validity = {Validity::kUninitialized, Validity::kUninitialized};
       publish(none, m.stamp_ns());
+      stepped_last_ = false;
       return;
     }
     const pattern::WalkingPattern& plan = plans_.active();
@@ -201,6 +211,8 @@ class ObserverNode {
       last_reason_ = reason;
     }
     publish(e, m.stamp_ns());
+    stepped_last_ = true;
+    stepped_once_ = true;
     const int64_t us = (bus::monotonic_ns() - begin_ns) / 1000;
     if (us > compute_us_max_.load(std::memory_order_relaxed)) compute_us_max_.store(us);
   }
@@ -257,6 +269,8 @@ class ObserverNode {
     bool valid = false;
   };
   std::array<OffsetSample, kOffsetHistory> offset_history_{};
+  bool stepped_last_ = false;  // the last published estimate came from the filter (a plan was there)
+  bool stepped_once_ = false;
   bus::Writer<lola_msgs::msg::InclinationEstimatePubSubType> estimate_out_;
   std::atomic<int64_t>& estimates_published_;
   std::atomic<int64_t>& estimates_invalid_;
