@@ -118,9 +118,6 @@ class LocalStabilizerIkNode {
     plan_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>>(
         ctx.participant(), bus::topics::kPlan,
         [this](const lola_msgs::msg::WalkingPlan& m) { on_plan(m); });
-    sensors_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>>(
-        ctx.participant(), bus::topics::kSensors,
-        [this](const lola_msgs::msg::SensorState& m) { on_sensors(m); }, profile);
     stabilizer_in_ =
         std::make_unique<bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType>>(
             ctx.participant(), bus::topics::kStabilizer,
@@ -129,6 +126,10 @@ class LocalStabilizerIkNode {
         std::make_unique<bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType>>(
             ctx.participant(), bus::topics::kEstimate,
             [this](const lola_msgs::msg::InclinationEstimate& m) { on_estimate(m); }, profile);
+    // Last: its callback reads the other readers (inputs_ready()), which must exist by then.
+    sensors_in_ = std::make_unique<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>>(
+        ctx.participant(), bus::topics::kSensors,
+        [this](const lola_msgs::msg::SensorState& m) { on_sensors(m); }, profile);
     ctx.health().watch("sensors", sensors_in_->counters());
     ctx.health().watch("plan", plan_in_->counters());
     ctx.health().watch("stabilizer", stabilizer_in_->counters());
@@ -214,7 +215,7 @@ class LocalStabilizerIkNode {
   // Lockstep: are the inputs of sample `tick` there (the stabilizer output applying at its
   // command tick once the stabilizer runs, the estimate of the tick once the observer runs)?
   bool inputs_ready(uint64_t tick) const {
-    if (config_.time_mode != "lockstep") return true;
+    if (config_.time_mode != "lockstep" || !stabilizer_in_ || !estimate_in_) return true;
     const uint64_t command_tick = tick + 1;
     const auto period = static_cast<uint64_t>(config_.stabilizer_period_ticks);
     const auto delay = static_cast<uint64_t>(config_.stabilizer_delay_ticks);

@@ -150,7 +150,7 @@ class MpcStabilizerNode {
   // Lockstep: the estimate and the executed modification of `tick` are there (once their
   // writers have published at all).
   bool inputs_ready(uint64_t tick) const {
-    if (config_.time_mode != "lockstep") return true;
+    if (config_.time_mode != "lockstep" || !estimate_in_ || !modification_in_) return true;
     if (estimate_in_->matched() > 0 && (!have_estimate_ || estimate_tick_ < tick)) return false;
     // The local stabilizer publishes its modification on ticks divisible by the period from
     // its first period on.
