@@ -59,7 +59,7 @@ weights:                       # cost (2): Q, S on [z, phi, zdot, phidot, dx_b -
   r: 0.1
 solver:
   max_iterations: 3            # the paper's 3
-  u_max: 6.0                   # [m/s^2]
+  u_max: 0.2                   # [m/s^2] (larger bounds make push recovery worse: README)
   parameter_weight: 1.0        # [s]
   trial_u: 1.0                 # [m/s^2]
   trial_p: 0.02                # [m]
