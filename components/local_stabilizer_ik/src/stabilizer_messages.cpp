@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "lola/model/inclination.hpp"
+
 namespace lola::local_stabilizer_ik {
 
 const char* from_message(const lola_msgs::msg::StabilizerOutput& m, StabilizerCommand& c) {
@@ -34,12 +36,8 @@ bool estimate_inclination(const lola_msgs::msg::InclinationEstimate& e, uint64_t
                           Eigen::Vector2d& inclination_rate) {
   if (!e.valid() || e.tick() > sensor_tick || sensor_tick - e.tick() > max_age_ticks) return false;
   // The T frame's [sagittal, lateral] lean back to the world's [about x, about y] (the IDL).
-  const double c = std::cos(e.frame_yaw()), s = std::sin(e.frame_yaw());
-  const auto to_world = [c, s](double sagittal, double lateral) {
-    return Eigen::Vector2d(-(sagittal * s + lateral * c), sagittal * c - lateral * s);
-  };
-  const Eigen::Vector2d phi = to_world(e.state_x()[1], e.state_y()[1]);
-  const Eigen::Vector2d rate = to_world(e.state_x()[3], e.state_y()[3]);
+  const Eigen::Vector2d phi = model::inclination_of_lean(e.state_x()[1], e.state_y()[1], e.frame_yaw());
+  const Eigen::Vector2d rate = model::inclination_of_lean(e.state_x()[3], e.state_y()[3], e.frame_yaw());
   if (!std::isfinite(e.frame_yaw()) || !phi.allFinite() || !rate.allFinite()) return false;
   inclination = phi;
   inclination_rate = rate;

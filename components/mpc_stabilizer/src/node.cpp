@@ -221,8 +221,8 @@ class MpcStabilizerNode {
       const auto& sx = est->state_x();
       const auto& sy = est->state_y();
       const double yaw = est->frame_yaw();
-      const Eigen::Vector2d phi = world_inclination(sx[1], sy[1], yaw);
-      const Eigen::Vector2d phid = world_inclination(sx[3], sy[3], yaw);
+      const Eigen::Vector2d phi = model::inclination_of_lean(sx[1], sy[1], yaw);
+      const Eigen::Vector2d phid = model::inclination_of_lean(sx[3], sy[3], yaw);
       if (phi.allFinite() && phid.allFinite() && std::isfinite(sx[0] + sx[2] + sy[0] + sy[2] + sx[4] + sy[4])) {
         input_.inclination = phi;
         input_.inclination_rate = phid;

@@ -20,6 +20,7 @@ gtest_discover_tests(observer_no_allocation_test TEST_PREFIX "observer." PROPERT
 
 # Against the simulator's truth: a few seconds of physics at ~20x real time.
 add_executable(observer_sim_test sim_truth_test.cpp)
+target_include_directories(observer_sim_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/closed_loop/src)
 target_link_libraries(observer_sim_test PRIVATE lola_observer lola_sim_physics lola_hal_core lola_planner_core
                       lola_wbik GTest::gtest GTest::gtest_main)
 target_compile_definitions(observer_sim_test PRIVATE

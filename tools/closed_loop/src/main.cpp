@@ -45,12 +45,17 @@
 #include "lola/planner/planner.hpp"
 #include "lola/planner/robot_stance.hpp"
 #include "lola/sim/robot_simulation.hpp"
+#include "in_process_loop.hpp"
 #include "model_identification.hpp"
 #include "planned_touchdowns.hpp"
 #include "scenario_config.hpp"
 #include "scenario_metrics.hpp"
 
 namespace {
+
+using lola::tools::load_section;
+using lola::tools::to_device_sample;
+using lola::tools::to_sensor_input;
 
 using namespace lola;
 
@@ -88,14 +93,6 @@ void to_command(const mpc_stabilizer::StabilizerResult& r, local_stabilizer_ik::
   for (int i = 0; i < c.u_y_count; ++i) c.u_y[static_cast<std::size_t>(i)] = r.u[1][static_cast<std::size_t>(i)];
 }
 
-/// A section of a node's YAML file, loaded into `config` with the file's checks.
-template <class T>
-void load_section(const std::string& file, const char* section, T& config) {
-  const YAML::Node root = config::read_yaml_file(file);
-  if (!root[section]) throw config::ConfigError(file, 0, section, "section missing");
-  config::load_node(root[section], file, config);
-}
-
 planner::Command::Mode gait_mode(const std::string& m) {
   if (m == "step_in_place") return planner::Command::Mode::kStepInPlace;
   if (m == "walk") return planner::Command::Mode::kWalk;
@@ -118,37 +115,6 @@ planner::Command gait_command(const scenario::ScenarioConfig& s) {
     }
   }
   return c;
-}
-
-void to_device_sample(const sim::SensorReadings& r, uint64_t tick, hal::DeviceSample& s) {
-  s.tick = tick;
-  s.stamp_ns = static_cast<int64_t>(tick) * 1000000;
-  s.joint_position = r.joint_position;
-  s.joint_velocity = r.joint_velocity;
-  s.joint_torque = r.joint_torque;
-  s.imu_orientation_wxyz = {r.imu_orientation.w(), r.imu_orientation.x(), r.imu_orientation.y(),
-                            r.imu_orientation.z()};
-  s.imu_angular_velocity = r.imu_angular_velocity;
-  s.imu_linear_acceleration = r.imu_linear_acceleration;
-  for (int f = 0; f < 2; ++f) {
-    s.fts[f].force = r.foot_wrench[f].force;
-    s.fts[f].torque = r.foot_wrench[f].torque;
-  }
-}
-
-void to_sensor_input(const hal::SensorSample& s, local_stabilizer_ik::SensorInput& in) {
-  in.joint_position = s.joint_position;
-  in.inclination = s.inclination;
-  in.inclination_rate = s.inclination_rate;
-  in.inclination_valid = true;
-  in.body_orientation = s.body_orientation;
-  in.body_orientation_valid = true;
-  for (int f = 0; f < 2; ++f) {
-    in.sole_wrench[f].force = s.sole_wrench[f].force;
-    in.sole_wrench[f].torque = s.sole_wrench[f].torque;
-    in.sole_wrench_valid[f] = true;
-    in.contact[f] = s.contact[f];
-  }
 }
 
 int run(const Files& files) {

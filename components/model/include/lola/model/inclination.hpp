@@ -27,4 +27,18 @@ inline Eigen::Vector2d inclination_rate(const Eigen::Vector3d& z_axis,
           xz > 1e-12 ? (zd.x() * z_axis.z() - z_axis.x() * zd.z()) / xz : 0.0};
 }
 
+/// The lean of `inclination` ([about x, about y]) along the horizontal unit vector `axis`
+/// (world xy): positive when the top of the upper body leans towards +axis. A rotation by
+/// phi about world x leans it towards -y, one about world y towards +x.
+inline double lean_along(const Eigen::Vector2d& inclination, const Eigen::Vector2d& axis) {
+  return axis.dot(Eigen::Vector2d(inclination[1], -inclination[0]));
+}
+
+/// The inverse for a heading frame: the inclination [about x, about y] of a lean `forward`
+/// along the heading `yaw` and `left` of it [rad].
+inline Eigen::Vector2d inclination_of_lean(double forward, double left, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {-(forward * s + left * c), forward * c - left * s};
+}
+
 }  // namespace lola::model

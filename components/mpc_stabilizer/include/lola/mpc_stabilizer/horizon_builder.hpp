@@ -14,7 +14,8 @@
 //
 // Inclination: the world inclination [about x, about y] (lola/model/inclination.hpp) leans
 // the body's top towards the world direction (theta_y, -theta_x); its component along
-// axis(d) is the model's phi of direction d (positive: falling towards +axis).
+// axis(d) is the model's phi of direction d (positive: falling towards +axis):
+// model::lean_along(); model::inclination_of_lean() is the inverse.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <string>
 
+#include "lola/model/inclination.hpp"
 #include "lola/model/robot_description.hpp"
 #include "lola/mpc_stabilizer/mpc_solver.hpp"
 #include "lola/pattern/walking_pattern.hpp"
@@ -49,14 +51,7 @@ struct TFrame {
 
 /// phi of direction d from the world inclination [about x, about y] [rad].
 inline double direction_inclination(const Eigen::Vector2d& inclination, const TFrame& frame, Direction d) {
-  return frame.axis(d).dot(Eigen::Vector2d(inclination[1], -inclination[0]));
-}
-
-/// The inverse: the world inclination [about x, about y] of a lean of `sagittal` along and
-/// `lateral` to the left of the heading `yaw` [rad].
-inline Eigen::Vector2d world_inclination(double sagittal, double lateral, double yaw) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  return {-(sagittal * s + lateral * c), sagittal * c - lateral * s};
+  return model::lean_along(inclination, frame.axis(d));
 }
 
 /// The model's masses (from the robot model: M total, m_f one foot).
