@@ -37,7 +37,8 @@ if(TARGET lola_model)
   add_subdirectory(components/device)
 endif()
 # Components of the walking controller (each builds when its folder is there).
-foreach(component pattern planner local_stabilizer_ik hal mpc_stabilizer observer)
+foreach(component pattern planner local_stabilizer_ik hal mpc_stabilizer observer hardware_protocol
+                  hardware_bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/components/${component}/CMakeLists.txt)
     add_subdirectory(components/${component})
   endif()

@@ -64,4 +64,4 @@ sensors_stale_s: 0.1        # no sensors for this long: health STALE [s]
 estimate_stale_s: 0.005     # observer estimate at most this far behind the sensors: used instead of phi_m [s]
 stabilizer_period_ticks: 20  # lockstep: the mpc_stabilizer's period_ticks (a command on its apply ticks waits for its output) [ticks]
 stabilizer_delay_ticks: 4    # lockstep: the mpc_stabilizer's apply_delay_ticks [ticks]
-lockstep_wait_s: 0.1         # lockstep: the longest wait for a stabilizer output or estimate [s]
+lockstep_wait_s: 3.0         # lockstep: the longest wait for a stabilizer output or estimate [s] (> the mpc_stabilizer's 2 s, < the sim's lockstep_timeout_s 5 s)

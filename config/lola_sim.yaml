@@ -42,7 +42,7 @@ physics:
     inclination_limit: 0.6109   # |inclination| about x or y beyond 35 deg [rad]
 device:
   time_mode: realtime     # realtime (1 kHz wall clock) | lockstep (deterministic)
-  lockstep_timeout_s: 0.5 # lockstep: advance after this long without a command [s]
+  lockstep_timeout_s: 5.0 # lockstep: advance after this long without a command [s] (> local_stabilizer_ik's 3 s wait)
   publish_truth: true     # sim/truth for tests and metrics
   start_paused: false     # hold tick 0 until a sim/control RUN (compose run sets it)
   max_push_force: 5000    # larger pushes are rejected [N]

@@ -4,7 +4,7 @@ mode: mpc                      # off | heuristic | mpc (compose run: the scenari
 horizon_s: 0.8                 # T_opt [s], one step time (Fig. 7: 0.72 / 0.8 / 0.96)
 euler_step_s: 0.003            # h [s]
 apply_delay_ticks: 4           # L: the result of tick k applies from tick k + L [ticks]
-heuristic_gain: 0.6            # k_1 of (21) [-]
+heuristic_gain: 0.3            # k_1 of (21) [-]: the heuristic's best worst-direction envelope (README; 0.8 falls without a push); mpc: the same envelope from 0.3 to 1.2
 freeze_before_touchdown_s: 0.1 # Delta L frozen this close to the touchdown [s]
 max_step_offset: 0.15          # |Delta L| sagittal and lateral outward [m]
 max_step_inward: 0.03          # lateral Delta L towards the stance foot [m] (no leg crossing)
@@ -17,7 +17,7 @@ time_mode: realtime            # --lockstep / --realtime override it
 period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model
 estimate_stale_s: 0.005        # an older estimate: the hal's phi_m instead [s]
-lockstep_wait_s: 0.1           # lockstep: the longest wait for the estimate and modification of a solve's tick [s]
+lockstep_wait_s: 2.0            # lockstep: the longest wait for the estimate and modification of a solve's tick [s] (below local_stabilizer_ik's 3 s, which waits for this solve; a dead producer is unmatched within the 2 s participant lease)
 # The model of each direction (eq. (3)-(6)). Its masses come from the robot model (M,
 # foot_mass_link), not from here. The contact and stabilization figures are identified
 # against the simulator (effective values of the whole robot with its local stabilization,

@@ -4,6 +4,7 @@ plot_modification.py). A run directory is what `deploy/compose run --out DIR` wr
 closed_loop backend (metrics.json, closed_loop.csv, envelope_scenario.yaml).
 """
 import csv
+import io
 import json
 import math
 import os
@@ -22,9 +23,13 @@ def fail(tool, message):
 
 
 def read_csv(path, tool, columns=None):
-    """{column: [float]} (all columns, or `columns`, which must exist)."""
+    """{column: [float]} (all columns, or `columns`, which must exist). A last line without its
+    newline (record.csv of a recorder killed while writing: lola_record writes whole rows) is
+    left out."""
     try:
         with open(path, newline="", encoding="utf-8") as stream:
+            text = stream.read()
+        with io.StringIO(text[:text.rfind("\n") + 1], newline="") as stream:
             reader = csv.DictReader(stream)
             names = reader.fieldnames or []
             wanted = columns or names

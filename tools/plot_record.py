@@ -8,9 +8,11 @@ Writes into DIR:
   com.png          planned vs. actual CoM, x and y
   feet.png         planned vs. actual sole centre x, y, z of both feet
   forces.png       vertical foot forces: simulator contact force and measured (FTS)
-Exit code 1 (with a message) when DIR/record.csv is missing, unreadable or has no rows.
+Exit code 1 (with a message) when DIR/record.csv is missing, unreadable or has no rows. A last
+line without its newline (a recorder killed while writing) is ignored.
 """
 import csv
+import io
 import math
 import os
 import sys
@@ -27,12 +29,25 @@ COLUMNS = (["time_s", "plan_revision", "incl_true_x", "incl_true_y", "incl_meas_
            + [f"foot_{side}_{src}_{a}" for side in "lr" for src in ("plan", "true") for a in "xyz"])
 
 
+def complete_lines(path):
+    """The file as a text stream of its complete lines: a last line without its '\\n' is a write
+    cut by a killed recorder (lola_record writes whole rows; components/record/README.md) and is
+    left out, with a note on stderr."""
+    with open(path, newline="") as f:
+        text = f.read()
+    cut = text.rfind("\n") + 1
+    if cut < len(text):
+        print(f"plot_record: {path}: ignoring a partial last line ({len(text) - cut} bytes: "
+              "the recorder was killed while writing)", file=sys.stderr)
+    return io.StringIO(text[:cut], newline="")
+
+
 def read_record(path):
     """The columns of COLUMNS as lists of floats; SystemExit with a message on a problem."""
     if not os.path.isfile(path):
         raise SystemExit(f"plot_record: {path}: no such file (run lola_record --out DIR first)")
     try:
-        with open(path, newline="") as f:
+        with complete_lines(path) as f:
             reader = csv.DictReader(f)
             missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
             if missing:

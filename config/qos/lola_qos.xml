@@ -133,11 +133,18 @@
     </data_reader>
 
     <!-- sim/truth (and recorders): RELIABLE with a deep history, so that a recorder that
-         stalls for up to 2 s (a loaded machine) loses no tick: a lockstep run's log and
-         metrics must be complete to compare equal. Memory: 2000 samples preallocated. -->
+         stalls for up to 10 s of sim time loses no tick: a lockstep run's log and metrics
+         must be complete to compare equal. 2000 was not enough on a 2-core machine busy with
+         builds (a scenario player 2102 ticks behind). Memory: up to 10000 samples. -->
     <data_writer profile_name="lola.record">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>10000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>10000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>10000</max_samples_per_instance>
+          <allocated_samples>2000</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -151,7 +158,13 @@
     </data_writer>
     <data_reader profile_name="lola.record">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>10000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>10000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>10000</max_samples_per_instance>
+          <allocated_samples>2000</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -21,10 +21,15 @@ if importlib.util.find_spec("yaml") is None:
 
 import demo  # noqa: E402
 import envelope  # noqa: E402
+import faults  # noqa: E402
 import graph  # noqa: E402
+import netns  # noqa: E402
 import runs  # noqa: E402
 import scenario  # noqa: E402
 import supervisor  # noqa: E402
+
+sys.path.insert(0, os.path.join(ROOT, "deploy", "security"))
+import secure_graph  # noqa: E402  (--secure: deploy/security/README.md)
 
 
 def bin_dir():
@@ -39,7 +44,7 @@ def runs_dir(args):
 
 def cmd_demo(args):
     try:
-        return demo.run_walking(root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
+        return demo.run_push_recovery(root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
                                 domain=_requested_domain(args))
     except (FileNotFoundError, ValueError, OSError) as error:
         print(f"compose: {error}", file=sys.stderr)
@@ -51,7 +56,7 @@ def cmd_probe(args):
 
 
 def cmd_up(args):
-    loaded = graph.load(_graph_path(args.graph), dict(args.var))
+    loaded = secure_graph.apply(args, graph.load(_graph_path(args.graph), dict(args.var)), ROOT)
     outcome, _ = supervisor.run_graph(loaded, root=ROOT, bin_dir=bin_dir(),
                                       runs_dir=runs_dir(args), domain=_requested_domain(args),
                                       run_id=args.run_id)
@@ -72,6 +77,23 @@ def cmd_envelope(args):
         return envelope.run(args, root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
                             domain=_requested_domain(args))
     except (envelope.EnvelopeError, FileNotFoundError, ValueError, OSError) as error:
+        print(f"compose: {error}", file=sys.stderr)
+        return 1
+
+
+def cmd_faults(args):
+    try:
+        return faults.run(args, root=ROOT, bin_dir=bin_dir(), runs_dir=runs_dir(args),
+                          domain=_requested_domain(args))
+    except (faults.FaultsError, FileNotFoundError, ValueError, OSError) as error:
+        print(f"compose: {error}", file=sys.stderr)
+        return 1
+
+
+def cmd_netns(args):
+    try:
+        return netns.main_verb(args)
+    except netns.NetnsError as error:
         print(f"compose: {error}", file=sys.stderr)
         return 1
 
@@ -251,7 +273,7 @@ def build_parser():
                              help="which run (default: the newest live one)")
 
     demo_verb = verbs.add_parser(
-        "demo", help="the robot steps in place for 20 s on the simulation graph; a summary and plots")
+        "demo", help="push recovery on the simulation graph (push_in_place.yaml), stabilizer off and mpc; a comparison and plots")
     demo_verb.add_argument("--runs-dir", metavar="DIR",
                            help="where to put the run directories (default: runs/)")
     demo_verb.add_argument("--domain", type=_domain_id, metavar="N",
@@ -272,6 +294,7 @@ def build_parser():
                     help="where to create the run directory (default: runs/)")
     up.add_argument("--run-id", metavar="ID",
                     help="name of the run directory (default: time, graph name, random)")
+    secure_graph.add_arguments(up)
 
     run_verb = verbs.add_parser(
         "run", help="play a scenario on the simulation graph (lockstep) and measure it")
@@ -281,6 +304,14 @@ def build_parser():
                           help="where metrics.json, log.csv, the plot go (default: runs/scenario-...)")
     run_verb.add_argument("--realtime", action="store_true",
                           help="pace at 1 kHz of wall time instead of lockstep")
+    run_verb.add_argument("--device", choices=scenario.DEVICES, default="sim",
+                          help="the device side: sim (graphs/sim.yaml, the simulator on the device "
+                               "topics; default) or hw (graphs/hw.yaml: the simulator as the robot "
+                               "over the wire protocol, lola_hardware_bridge as the device)")
+    run_verb.add_argument("--link-fault", type=_key_value, action="append", default=[],
+                          metavar="KEY=VALUE",
+                          help="--device hw: a fault of the robot link, both directions: drop, "
+                               "corrupt, duplicate, reorder (fractions), delay_ms, seed (repeatable)")
     run_verb.add_argument("--set", type=_key_value, action="append", default=[],
                           metavar="KEY.PATH=VALUE", help="override a scenario key (repeatable)")
     run_verb.add_argument("--domain", type=_domain_id, metavar="N",
@@ -289,6 +320,21 @@ def build_parser():
                           help="where to create the run directory (default: runs/)")
     run_verb.add_argument("--no-plots", dest="plots", action="store_false",
                           help="write no plots (metrics and logs only)")
+    run_verb.add_argument("--two-hosts", action="store_true",
+                          help="split the graph over two network namespaces joined by a veth "
+                               "pair: the device side (sim, scenario player) in <prefix>-dev "
+                               f"({netns.DEVICE_ADDRESS}), the controllers in <prefix>-ctl "
+                               f"({netns.CONTROLLERS_ADDRESS}); UDP only; needs root")
+    run_verb.add_argument("--netns-prefix", default=netns.DEFAULT_PREFIX, metavar="P",
+                          help=f"--two-hosts: the namespaces' prefix (default {netns.DEFAULT_PREFIX}); "
+                               "created and removed by the run unless they exist already")
+    secure_graph.add_arguments(run_verb)
+
+    netns_verb = verbs.add_parser(
+        "netns", help="create (up) or remove (down) the two-host network namespaces, or show them")
+    netns_verb.add_argument("action", choices=("up", "down", "status"))
+    netns_verb.add_argument("--netns-prefix", default=netns.DEFAULT_PREFIX, metavar="P",
+                            help=f"namespaces P-dev and P-ctl (default {netns.DEFAULT_PREFIX})")
 
     env = verbs.add_parser(
         "envelope", help="the largest push survived per direction and stabilizer mode (bisection)")
@@ -312,11 +358,26 @@ def build_parser():
                      help="first force tried (default: half the LIPM bound's)")
     env.add_argument("--after-push-s", type=float, default=3.0, metavar="S",
                      help="simulated time after the push's end (default 3 s)")
+    env.add_argument("--mpc-config", metavar="FILE",
+                     help="closed_loop backend: this mpc_stabilizer config instead of "
+                          "config/mpc_stabilizer.yaml (e.g. another heuristic_gain)")
     env.add_argument("--out", metavar="DIR",
                      help="envelope.json, envelope.png, runs/ (default: runs/envelope-<time>)")
     env.add_argument("--domain", type=_domain_id, metavar="N",
                      help="graph backend: DDS domain id (default: $LOLA_DOMAIN, else a free one)")
     env.add_argument("--runs-dir", metavar="DIR", help="where the default --out goes (default: runs/)")
+
+    fault_verb = verbs.add_parser(
+        "faults", help="the fault-injection suite: SIGKILL and SIGSTOP/SIGCONT of each component in realtime")
+    fault_verb.add_argument("--quick", action="store_true",
+                            help="five runs, one kill of each component (the ctest form)")
+    fault_verb.add_argument("--seed", type=int, default=1, metavar="N", help="fault times (default 1)")
+    fault_verb.add_argument("--trials", type=int, default=None, metavar="N",
+                            help="SIGKILLs per component (default 10; --quick: its fixed plan)")
+    fault_verb.add_argument("--out", metavar="DIR", help="faults.json and runs/ (default: runs/faults-<time>)")
+    fault_verb.add_argument("--domain", type=_domain_id, metavar="N",
+                            help="DDS domain id (default: $LOLA_DOMAIN, else a free one)")
+    fault_verb.add_argument("--runs-dir", metavar="DIR", help="where the default --out goes (default: runs/)")
 
     verbs.add_parser("down", parents=[run_options], help="stop a running graph")
     verbs.add_parser("ps", parents=[run_options], help="show the components of a run")
@@ -335,6 +396,7 @@ def build_parser():
 
 
 VERBS = {"demo": cmd_demo, "probe": cmd_probe, "up": cmd_up, "run": cmd_run, "envelope": cmd_envelope,
+         "faults": cmd_faults, "netns": cmd_netns,
          "down": cmd_down, "ps": cmd_ps, "logs": cmd_logs,
          "kill": cmd_kill, "restart": cmd_restart}
 

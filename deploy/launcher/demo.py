@@ -1,6 +1,8 @@
-"""The `demo` verb: the simulation graph steps in place for 20 s (config/scenarios/
-step_in_place.yaml, lockstep), then a summary a person can read and the plots; and the
-`probe` verb: the bus probe graph over each transport and QoS path, a table and a plot."""
+"""The `demo` verb: the paper's push recovery (Fig. 4) on the simulation graph. The robot steps
+in place and is pushed at the torso (config/scenarios/push_in_place.yaml: 80 N forward, then
+60 N to the left, 0.2 s each; lockstep), once without predictive stabilization and once with
+the MPC; then a side-by-side summary a person can read and the plots. And the `probe` verb:
+the bus probe graph over each transport and QoS path, a table and a plot."""
 
 import argparse
 import json
@@ -12,52 +14,102 @@ import graph
 import scenario
 import supervisor
 
-DEMO_SCENARIO = "step_in_place"
+DEMO_SCENARIO = "push_in_place"
+DEMO_MODES = ("off", "mpc")  # the comparison: no predictive stabilization, then the paper's
 
 
-def run_walking(*, root, bin_dir, runs_dir, domain=None):
-    """Plays the demo scenario through `compose run` and summarises its metrics."""
-    out = os.path.join(runs_dir, f"demo-{time.strftime('%Y%m%d-%H%M%S')}")
-    args = argparse.Namespace(scenario=DEMO_SCENARIO, out=out, realtime=False, set=[])
-    code = scenario.run(args, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
-    metrics_file = os.path.join(out, "metrics.json")
-    if not os.path.exists(metrics_file):
-        print("[demo] no metrics: the run did not get as far as measuring")
-        return 1
-    with open(metrics_file, encoding="utf-8") as stream:
-        m = json.load(stream)
+def run_push_recovery(*, root, bin_dir, runs_dir, domain=None):
+    """Plays the demo scenario once per mode through `compose run` and compares the metrics.
+    Exit code 0 iff the mpc run passed its scenario (no fall)."""
+    top = os.path.join(runs_dir, f"demo-{time.strftime('%Y%m%d-%H%M%S')}")
+    runs = []  # (mode, out directory, exit code, metrics or None)
+    for mode in DEMO_MODES:
+        out = os.path.join(top, mode)
+        print(f"[demo] {DEMO_SCENARIO} with stabilizer.mode={mode}", flush=True)
+        args = argparse.Namespace(scenario=DEMO_SCENARIO, out=out, realtime=False,
+                                  set=[("stabilizer.mode", mode)])
+        code = scenario.run(args, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
+        runs.append((mode, out, code, _read_metrics(out)))
     print()
-    print(_walking_summary(m))
-    plots = [os.path.join(out, n) for n in ("scenario.png", "inclination.png", "com.png", "feet.png")
-             if os.path.exists(os.path.join(out, n))]
+    print(_comparison(runs))
+    plots = []
+    fig4 = _fig4_plot(root, top, runs)
+    if fig4:
+        plots.append(fig4)
+    for mode, out, _, _ in runs:
+        plots += [os.path.join(out, n) for n in ("scenario.png", "inclination.png")
+                  if os.path.exists(os.path.join(out, n))]
     if plots:
         print("Plots: " + ", ".join(_display(p) for p in plots))
-    return code
+    print(f"Run directories (metrics.json, record.csv, per-component logs): {_display(top)}/{{{','.join(DEMO_MODES)}}}")
+    mpc = [r for r in runs if r[0] == "mpc"]
+    return 0 if mpc and mpc[0][2] == 0 and mpc[0][3] is not None else 1
 
 
-def _walking_summary(m):
-    placement = m.get("foot_placement_error_m", {})
-    timing = m.get("timing", {})
-    latency = timing.get("loop_latency_us", {})
-    rows = [
-        ("result", "PASSED" if m.get("success") else f"FAILED: {m.get('failure')}"),
-        ("fell", "yes, at %.2f s" % m["fall_time_s"] if m.get("fell") else "no"),
-        ("simulated time", "%.1f s (%d ticks of 1 ms, %d missed)" % (
-            m.get("duration_s", 0), m.get("ticks", 0), m.get("missed_ticks", 0))),
-        ("max |inclination|", "%.2f deg lateral, %.2f deg sagittal" % (
-            m["max_abs_inclination_deg"]["x"], m["max_abs_inclination_deg"]["y"])),
-        ("rms inclination", "%.2f deg lateral, %.2f deg sagittal" % (
-            m["rms_inclination_deg"]["x"], m["rms_inclination_deg"]["y"])),
-        ("touchdowns", "%d, placed %.1f mm from the plan at most (mean %.1f mm)" % (
-            placement.get("touchdowns", 0), 1000 * placement.get("max", 0), 1000 * placement.get("mean", 0))),
-        ("CoM travelled", "%.3f m" % m.get("distance_m", 0)),
-        ("loop latency", "p50 %.0f us, p99 %.0f us (device/state k -> device/command k+1, wall clock)" % (
-            latency.get("p50", 0), latency.get("p99", 0))),
-        ("real-time factor", "%.2f (lockstep: as fast as the machine allows)" % timing.get("real_time_factor", 0)),
-    ]
-    width = max(len(k) for k, _ in rows)
-    lines = [f"Stepping in place, {DEMO_SCENARIO}.yaml (simulator, hal, planner, local_stabilizer_ik over DDS):"]
-    lines += [f"  {k:<{width}}  {v}" for k, v in rows]
+def _read_metrics(out):
+    try:
+        with open(os.path.join(out, "metrics.json"), encoding="utf-8") as stream:
+            return json.load(stream)
+    except (OSError, ValueError):
+        return None
+
+
+def _fig4_plot(root, top, runs):
+    """tools/plot_push.py over the runs that measured something: pushes and inclinations."""
+    # The longest run first: its record gives the push panel (an early fall cuts the other's).
+    done_runs = sorted([(mode, out, m.get("ticks", 0)) for mode, out, _, m in runs if m is not None],
+                       key=lambda r: -r[2])
+    done_runs = [(mode, out) for mode, out, _ in done_runs]
+    if not done_runs:
+        return None
+    out = os.path.join(top, "fig4.png")
+    tool = os.path.join(root, "tools", "plot_push.py")
+    done = subprocess.run(["/usr/bin/python3", tool, *[o for _, o in done_runs],
+                           "--labels", ",".join(mode for mode, _ in done_runs), "--out", out],
+                          capture_output=True, text=True)
+    if done.returncode != 0 or not os.path.exists(out):
+        print(f"[demo] no Fig. 4 plot: {done.stderr.strip() or done.stdout.strip()}")
+        return None
+    return out
+
+
+def _comparison(runs):
+    def cell(m, what):
+        if m is None:
+            return "no metrics (the run did not get as far as measuring)"
+        if what == "result":
+            return "recovered (no fall)" if not m.get("fell") else "FELL at %.2f s" % m["fall_time_s"]
+        if what == "max":
+            return "%.1f deg lateral, %.1f deg sagittal" % (
+                m["max_abs_inclination_deg"]["x"], m["max_abs_inclination_deg"]["y"])
+        if what == "rms":
+            return "%.2f deg lateral, %.2f deg sagittal" % (
+                m["rms_inclination_deg"]["x"], m["rms_inclination_deg"]["y"])
+        if what == "time":
+            return "%.1f s (%d ticks, %d missed)" % (m.get("duration_s", 0), m.get("ticks", 0),
+                                                     m.get("missed_ticks", 0))
+        if what == "steps":
+            p = m.get("foot_placement_error_m", {})
+            return "%d touchdowns, up to %.0f mm from the ideal plan (step modification)" % (
+                p.get("touchdowns", 0), 1000 * p.get("max", 0))
+        return ""
+    pushes = []
+    for _, _, _, m in runs:
+        if m is not None:
+            pushes = m.get("pushes", [])
+            break
+    rows = [("result", "result"), ("max |inclination|", "max"), ("rms inclination", "rms"),
+            ("simulated", "time"), ("steps", "steps")]
+    width = max(len(label) for label, _ in rows)
+    lines = [f"Push recovery while stepping in place, {DEMO_SCENARIO}.yaml (the whole graph over DDS, lockstep):"]
+    for p in pushes:
+        lines.append("  push: %s N at the %s for %.1f s from t = %.3f s (%.0f N s)" % (
+            p["force_N"][:2], p["link"], p["duration_s"], p["start_s"], p.get("impulse_Ns", 0)))
+    for mode, _, _, m in runs:
+        title = {"off": "stabilizer off (local stabilization only)", "mpc": "predictive stabilizer (MPC)",
+                 "heuristic": "capture-point heuristic"}.get(mode, mode)
+        lines.append(f"  {title}:")
+        lines += [f"    {label:<{width}}  {cell(m, what)}" for label, what in rows]
     return "\n".join(lines)
 
 # (transport, qos) runs: the realtime controller path over SHM and UDP, then the reliable

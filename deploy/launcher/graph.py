@@ -149,6 +149,10 @@ def load(path, overrides=None):
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         context = f" ({error.context})" if error.context else ""
+        if error.context and error.context_mark and error.problem_mark \
+                and error.context_mark.line != error.problem_mark.line:
+            # the construct that is left open is often where the mistake is
+            context = f" ({error.context} at {path}:{error.context_mark.line + 1})"
         raise GraphError([f"{path}:{mark.line + 1}: YAML syntax error: {error.problem}{context}"
                           ]) from None
     except yaml.YAMLError as error:

@@ -3,8 +3,8 @@
   1. `--set key.path=value` overrides are applied to a copy of the scenario in the output
      directory; lola_scenario --check validates it (errors name file, line and key) and writes
      the run's simulator config (config/lola_sim.yaml with the scenario's seed and terrain).
-  2. deploy/graphs/sim.yaml runs with that config, in lockstep unless --realtime; its
-     `scenario` component (lola_scenario) plays and measures it and ends the graph. The
+  2. deploy/graphs/sim.yaml (hw.yaml with --device hw) runs with that config, in lockstep
+     unless --realtime; its `scenario` component (lola_scenario) plays and measures it and ends the graph. The
      scenario's `stabilizer: {mode, horizon_s}` goes to the graph as the vars
      `stabilizer_mode` (off | heuristic | mpc, default off) and `stabilizer_horizon_s`
      (default 0.8, in (0.1, 2] s), checked here with an error naming the file and key.
@@ -13,15 +13,21 @@
      success criteria hold.
 """
 
+import json
 import os
 import re
 import subprocess
+import sys
 import time
 
 import yaml
 
 import graph
+import netns
 import supervisor
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "security"))
+import secure_graph  # noqa: E402  (deploy/security: --secure)
 
 
 def run(args, *, root, bin_dir, runs_dir, domain):
@@ -32,11 +38,19 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     played = os.path.join(out, "scenario.yaml")
     _write_with_overrides(scenario_path, args.set, played)
     sim_config = os.path.join(out, "sim_config.yaml")
-    check = subprocess.run([os.path.join(bin_dir, "lola_scenario"), "--scenario", played, "--check",
+    # Without --set the copy is the file itself: check the user's file, so that the errors name
+    # it (the copy's lines differ from the source's only with --set, and then its header says so).
+    checked = played if args.set else scenario_path
+    check = subprocess.run([os.path.join(bin_dir, "lola_scenario"), "--scenario", checked, "--check",
                             "--sim-config", os.path.join(root, "config", "lola_sim.yaml"),
                             "--sim-config-out", sim_config], capture_output=True, text=True)
     if check.returncode != 0:
-        print((check.stderr or check.stdout).strip())
+        message = (check.stderr or check.stdout).strip()
+        if args.set:  # the copy's lines are not the user's: name the file and the overrides
+            sets = ", ".join(f"--set {k}={v}" for k, v in args.set)
+            message = re.sub(re.escape(played) + r"(:\d+)?:", f"{_display(scenario_path)} ({sets}):",
+                             message)
+        print(message)
         print(f"compose: the scenario {scenario_path} is not valid; nothing was started")
         return 1
     try:
@@ -46,16 +60,40 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         print(f"compose: the scenario {scenario_path} is not valid; nothing was started")
         return 1
     mode = "--realtime" if args.realtime else "--lockstep"
-    loaded = graph.load(os.path.join(root, "deploy", "graphs", "sim.yaml"),
+    device = getattr(args, "device", "sim") or "sim"
+    try:
+        link_vars = link_fault_vars(device, getattr(args, "link_fault", []) or [])
+    except ValueError as error:
+        print(error)
+        return 2
+    loaded = graph.load(os.path.join(root, "deploy", "graphs", DEVICES[device]),
                         {"scenario": played, "out": out, "sim_config": sim_config, "mode": mode,
                          # realtime: the device loop, hal and controller at SCHED_FIFO (a
                          # warning, not an error, where the rights are missing)
                          "rt_priority": "20" if args.realtime else "0",
                          "stabilizer_mode": stabilizer_mode,
-                         "stabilizer_horizon_s": stabilizer_horizon_s})
-    print(f"[run] scenario {name} ({'realtime' if args.realtime else 'lockstep'}, stabilizer "
-          f"{stabilizer_mode}, horizon {stabilizer_horizon_s} s), results in {_display(out)}", flush=True)
-    outcome, run_dir = supervisor.run_graph(loaded, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
+                         "stabilizer_horizon_s": stabilizer_horizon_s, **link_vars})
+    loaded = secure_graph.apply(args, loaded, root)  # --secure (deploy/security/README.md)
+    pair = None
+    if getattr(args, "two_hosts", False):  # deploy/README.md, "Two hosts"; netns.py
+        try:
+            pair = netns.Pair(netns.check_prefix(args.netns_prefix or netns.DEFAULT_PREFIX))
+        except netns.NetnsError as error:
+            print(f"compose: {error}")
+            return 2
+        loaded = netns.force_udp(loaded, graph)
+    hosts = ", two hosts (network namespaces), UDP only" if pair else ""
+    print(f"[run] scenario {name} ({'realtime' if args.realtime else 'lockstep'}, device {device}, stabilizer "
+          f"{stabilizer_mode}, horizon {stabilizer_horizon_s} s{hosts}), results in {_display(out)}", flush=True)
+    if pair is None:
+        outcome, run_dir = supervisor.run_graph(loaded, root=root, bin_dir=bin_dir, runs_dir=runs_dir, domain=domain)
+    else:
+        try:
+            outcome, run_dir = _run_on_two_hosts(loaded, pair, out, root=root, bin_dir=bin_dir, runs_dir=runs_dir,
+                                                 domain=domain)
+        except netns.NetnsError as error:
+            print(f"compose: {error}", flush=True)
+            return 1
     plots = getattr(args, "plots", True)
     plot = _plot(root, out) if plots else None
     record_plots = _plot_record(root, out) if plots else []
@@ -71,6 +109,58 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         print(f"[run] FAILED: {outcome.reason}")
         return 1
     return 0
+
+
+def _run_on_two_hosts(loaded, pair, out, **run_options):
+    """Runs the graph split over the pair of network namespaces (created for the run and
+    removed after unless they were there already) and writes two_hosts.json into `out`:
+    where each component ran and what crossed the veth pair during the run."""
+    where = netns.placement(loaded.components, pair)
+    with netns.held(pair):
+        before = netns.counters(pair)
+        outcome, run_dir = supervisor.run_graph(loaded, netns=where, **run_options)
+        after = netns.counters(pair)
+    crossed = {side: {key: after[side][key] - before[side][key] for key in after[side]} for side in after}
+    report = {"device_namespace": pair.device, "controllers_namespace": pair.controllers,
+              "addresses": {"device": f"{netns.DEVICE_ADDRESS}/{netns.SUBNET_PREFIX_LEN}",
+                            "controllers": f"{netns.CONTROLLERS_ADDRESS}/{netns.SUBNET_PREFIX_LEN}"},
+              "interfaces": {"device": netns.DEVICE_IF, "controllers": netns.CONTROLLERS_IF},
+              "transport": "udp", "placement": where, "veth_during_run": crossed}
+    with open(os.path.join(out, "two_hosts.json"), "w", encoding="utf-8") as stream:
+        json.dump(report, stream, indent=2)
+        stream.write("\n")
+    device = crossed["device"]
+    print(f"[run] two hosts: {device['tx_bytes']} bytes ({device['tx_packets']} packets) device -> controllers, "
+          f"{device['rx_bytes']} bytes ({device['rx_packets']} packets) controllers -> device over the veth pair",
+          flush=True)
+    return outcome, run_dir
+
+
+# `compose run --device NAME`: the graph with that device side. Only the device entries of
+# the two graphs differ (tests/integration/hardware_bridge).
+DEVICES = {"sim": "sim.yaml", "hw": "hw.yaml"}
+
+LINK_FAULTS = {"drop": "fraction", "corrupt": "fraction", "duplicate": "fraction",
+               "reorder": "fraction", "delay_ms": "ms", "seed": "seed"}
+
+
+def link_fault_vars(device, faults):
+    """`--link-fault KEY=VALUE`s as the hw graph's link_* vars (ValueError names a bad one)."""
+    if faults and device != "hw":
+        raise ValueError("compose: --link-fault needs --device hw")
+    out = {}
+    for key, value in faults:
+        kind = LINK_FAULTS.get(key)
+        if kind is None:
+            raise ValueError(f"compose: --link-fault {key}: not one of {', '.join(LINK_FAULTS)}")
+        try:
+            number = int(value) if kind == "seed" else float(value)
+        except ValueError:
+            raise ValueError(f"compose: --link-fault {key}={value}: not a number") from None
+        if (kind == "fraction" and not 0.0 <= number <= 1.0) or number < 0:
+            raise ValueError(f"compose: --link-fault {key}={value}: out of range")
+        out["link_" + key] = value
+    return out
 
 
 STABILIZER_MODES = ("off", "heuristic", "mpc")

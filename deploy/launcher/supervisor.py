@@ -44,8 +44,11 @@ class Outcome:
     by_user: bool  # stopped by a signal to compose or by `compose down`
 
 
-def run_graph(graph, *, root, bin_dir, runs_dir, domain=None, run_id=None):
+def run_graph(graph, *, root, bin_dir, runs_dir, domain=None, run_id=None, netns=None):
     """Runs a loaded graph until it ends; returns (Outcome, run directory).
+
+    netns: component name -> Linux network namespace to start it in (`ip netns exec NS`,
+    compose run --two-hosts); components not named run in compose's own.
 
     Raises graph.GraphError (an executable is missing) or runs.RunError before anything
     starts or any run directory exists.
@@ -67,7 +70,7 @@ def run_graph(graph, *, root, bin_dir, runs_dir, domain=None, run_id=None):
                          f"DDS domain {domain}.\n")
             yaml.safe_dump(graph.resolved_document(launches), stream, sort_keys=False,
                            default_flow_style=None, width=100)
-        return Supervisor(graph, launches, run_dir, domain, root).run(), run_dir
+        return Supervisor(graph, launches, run_dir, domain, root, netns).run(), run_dir
     finally:
         if lease:
             lease.release()
@@ -145,9 +148,20 @@ class _Component:
                 "ready_at": self.ready_at, "exits": list(self.exits)}
 
 
+# Every start of a component gets a new RTPS participant id (LOLA_PARTICIPANT_ID, read by
+# components/bus), hence new unicast ports: a respawned process must not reopen the
+# shared-memory port of the process it replaces, whose data Fast DDS 2.9 then loses for good
+# (eProsima/Fast-DDS#4728). Ids below 10 are left to processes the launcher did not start
+# (tests, probes: Fast DDS gives them the lowest free id); 119 is the largest id whose ports
+# stay in the domain's range. After 110 starts in one run the ids wrap around.
+FIRST_PARTICIPANT_ID = 10
+LAST_PARTICIPANT_ID = 119
+
+
 class Supervisor:
-    def __init__(self, graph, launches, run_dir, domain, root):
+    def __init__(self, graph, launches, run_dir, domain, root, netns=None):
         self.graph = graph
+        self.netns = dict(netns or {})
         self.run_dir = run_dir
         self.run_id = os.path.basename(run_dir)
         self.domain = domain
@@ -157,6 +171,7 @@ class Supervisor:
                       for name in graph.start_order]
         self.components = {c.name: c for c in self.order}
         self.by_pid = {}
+        self.next_participant_id = FIRST_PARTICIPANT_ID
         self.outcome = None
         self.shutdown_queue = []
         self.forced = False
@@ -190,6 +205,9 @@ class Supervisor:
             self._log(f"run {self.run_id}: graph {self.graph.path}, DDS domain {self.domain}, "
                       f"started {time.strftime('%Y-%m-%d %H:%M:%S')}")
             self._log(f"run directory {self.run_dir}")
+            for ns in sorted(set(self.netns.values())):
+                names = [c.name for c in self.order if self.netns.get(c.name) == ns]
+                self._log(f"network namespace {ns}: {', '.join(names)}")
             shm.clean(self._log_quietly)
             self._settle()
             while self.outcome is None or any(c.alive for c in self.order):
@@ -278,11 +296,22 @@ class Supervisor:
             if all(d.state in ("ready", "exited") for d in dependencies):
                 self._spawn(c)
 
+    def _new_participant_id(self):
+        """A participant id no process of this run had yet (until the range wraps)."""
+        pid = self.next_participant_id
+        self.next_participant_id += 1
+        if self.next_participant_id > LAST_PARTICIPANT_ID:
+            self.next_participant_id = FIRST_PARTICIPANT_ID
+        return pid
+
     def _spawn(self, c):
         env = dict(os.environ, LOLA_DOMAIN=str(self.domain), LOLA_RUN_DIR=self.run_dir,
-                   LOLA_ROOT=self.root, LOLA_COMPONENT=c.name, SKIP_DEFAULT_XML_FILE="1")
+                   LOLA_ROOT=self.root, LOLA_COMPONENT=c.name, SKIP_DEFAULT_XML_FILE="1",
+                   LOLA_PARTICIPANT_ID=str(self._new_participant_id()))
         env.update(c.launch.env)
         argv = [c.launch.executable, *c.launch.args]
+        if c.name in self.netns:  # ip execs the program: the pid stays the component's
+            argv = ["ip", "netns", "exec", self.netns[c.name], *argv]
         c.starts += 1
         try:
             c.proc = subprocess.Popen(

@@ -3,6 +3,7 @@
 
 #include "lola/bus/node.hpp"
 #include "lola/device/robot_loading.hpp"
+#include "lola/hardware_protocol/udp_endpoint.hpp"
 #include "node.hpp"
 
 int main(int argc, char** argv) {
@@ -21,8 +22,40 @@ int main(int argc, char** argv) {
                            "advance a tick only once its command arrived (deterministic)",
                            "pace ticks at 1 kHz of wall time");
   node.cli().add("--seed", "N", "sensor noise seed (overrides physics.seed)", &seed);
+  // The simulator as the robot's embedded controller (docs/hardware_protocol.md).
+  auto& link = config.device.link;
+  node.cli().add("--device", "dds|udp://HOST:PORT",
+                 "serve the device topics (dds, default) or the wire protocol, receiving COMMAND "
+                 "frames on HOST:PORT (device.link.device)",
+                 &link.device);
+  node.cli().add("--controller", "HOST:PORT",
+                 "udp: where the STATE frames go (device.link.controller)", &link.controller);
+  node.cli().add("--link-drop", "X", "udp: fraction of STATE frames dropped", &link.faults.drop);
+  node.cli().add("--link-corrupt", "X", "udp: fraction with one bit flipped", &link.faults.corrupt);
+  node.cli().add("--link-duplicate", "X", "udp: fraction sent twice", &link.faults.duplicate);
+  node.cli().add("--link-reorder", "X", "udp: fraction sent after the next", &link.faults.reorder);
+  node.cli().add("--link-delay-ms", "MS", "udp: added delay of every STATE frame [ms]",
+                 &link.faults.delay_ms);
+  long link_seed = -1;
+  node.cli().add("--link-seed", "N", "udp: seed of the injected faults", &link_seed);
   if (const int rc = node.parse(argc, argv, config); rc >= 0) return rc;
   if (seed >= 0) config.physics.seed = static_cast<uint64_t>(seed);
+  if (link_seed >= 0) link.faults.seed = static_cast<uint64_t>(link_seed);
+  if (link.device != "dds") {
+    try {
+      lola::hardware_protocol::parse_udp_address(link.device);
+      lola::hardware_protocol::parse_udp_address(link.controller);
+    } catch (const std::invalid_argument& e) {
+      lola::log::error("--device / --controller: ", e.what());
+      return 2;
+    }
+    for (double f : {link.faults.drop, link.faults.corrupt, link.faults.duplicate,
+                     link.faults.reorder})
+      if (!(f >= 0.0 && f <= 1.0)) {
+        lola::log::error("--link-*: a fraction must be in [0, 1]");
+        return 2;
+      }
+  }
   if (config.device.watchdog.damp_after_s < config.device.watchdog.hold_after_s) {
     lola::log::error(node.options().config_file,
                      ": device.watchdog.damp_after_s is below hold_after_s");

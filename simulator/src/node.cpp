@@ -1,10 +1,16 @@
 #include "node.hpp"
 
+#include <array>
 #include <cmath>
+#include <optional>
+#include <random>
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/device/message_translators.hpp"
+#include "lola/hardware_bridge/translators.hpp"
+#include "lola/hardware_protocol/link.hpp"
+#include "lola/hardware_protocol/udp_endpoint.hpp"
 #include "lola_msgs/msg/DeviceStatePubSubTypes.h"
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
@@ -18,6 +24,17 @@ namespace {
 using namespace std::chrono_literals;
 namespace status = lola_msgs::msg::DeviceState_Constants;
 namespace control = lola_msgs::msg::SimControl_Constants;
+namespace hp = lola::hardware_protocol;
+
+hp::RobotLinkConfig robot_link_config(const DeviceNodeConfig& d, double tick_s) {
+  hp::RobotLinkConfig c;
+  c.max_age_ticks = static_cast<uint64_t>(d.commands.max_age_ticks);
+  c.max_lead_ticks = static_cast<uint64_t>(d.commands.max_lead_ticks);
+  // The same rounding as lola::device::DeviceWatchdog, so both say the same.
+  c.hold_after_ticks = static_cast<uint64_t>(d.watchdog.hold_after_s / tick_s + 0.5);
+  c.damp_after_ticks = static_cast<uint64_t>(d.watchdog.damp_after_s / tick_s + 0.5);
+  return c;
+}
 
 class SimulatorNode {
  public:
@@ -25,36 +42,43 @@ class SimulatorNode {
       : ctx_(ctx),
         config_(config),
         lockstep_(config.device.time_mode == "lockstep"),
+        udp_(config.device.link.device != "dds"),
         paused_(config.device.start_paused),
         sim_(robot, config.physics),
         checker_(robot.model, config.device.commands),
         watchdog_(config.device.watchdog, config.physics.tick_s),
-        state_out_(ctx.participant(), bus::topics::kDeviceState),
         truth_out_(ctx.participant(), bus::topics::kTruth),
-        commands_(ctx.participant(), bus::topics::kDeviceCommand, ctx.shutdown(),
-                  lockstep_ ? bus::profiles::kStream : bus::profiles::kStreamLatest),
         pushes_(ctx.participant(), bus::topics::kPush, ctx.shutdown()),
         control_(ctx.participant(), bus::topics::kSimControl, ctx.shutdown()),
         accepted_(ctx.health().counter("commands_accepted")),
         clamped_(ctx.health().counter("commands_clamped")),
         rejected_(ctx.health().counter("commands_rejected")),
+        stale_(ctx.health().counter("commands_stale")),
         missed_(ctx.health().counter("commands_missed")),
         lockstep_timeouts_(ctx.health().counter("lockstep_timeouts")),
         pushes_applied_(ctx.health().counter("pushes_applied")),
-        pushes_rejected_(ctx.health().counter("pushes_rejected")) {
+        pushes_rejected_(ctx.health().counter("pushes_rejected")),
+        robot_link_(robot_link_config(config.device, config.physics.tick_s)) {
     const int n = robot.model.joint_count();
     incoming_.position.resize(n);
     incoming_.velocity.resize(n);
     applied_.position = robot.description.nominal_posture();
     applied_.velocity = Eigen::VectorXd::Zero(n);
-    ctx.health().watch("device_command", commands_.counters());
-    ctx.health().watch("device_state", state_out_.counters());
+    if (udp_) {
+      open_link();
+    } else {
+      state_out_.emplace(ctx.participant(), bus::topics::kDeviceState);
+      commands_.emplace(ctx.participant(), bus::topics::kDeviceCommand, ctx.shutdown(),
+                        lockstep_ ? bus::profiles::kStream : bus::profiles::kStreamLatest);
+      ctx.health().watch("device_command", commands_->counters());
+      ctx.health().watch("device_state", state_out_->counters());
+    }
   }
 
   int run() {
     ctx_.health().set_state(bus::HealthState::kOk, lockstep_ ? "lockstep" : "realtime");
     ctx_.announce_ready();
-    if (lockstep_ && !wait_for_controller()) return 0;
+    if (lockstep_ && !udp_ && !wait_for_controller()) return 0;
     bus::PeriodicTimer timer(
         std::chrono::nanoseconds(static_cast<int64_t>(config_.physics.tick_s * 1e9)));
     publish();
@@ -70,8 +94,13 @@ class SimulatorNode {
       }
       handle_pushes();
       const uint64_t next = sim_.tick() + 1;
-      if (lockstep_) {
+      if (lockstep_ && udp_) {
+        wait_for_frame(next);
+      } else if (lockstep_) {
         wait_for_command(next);
+      } else if (udp_) {
+        timer.wait_next();
+        take_frames(next);
       } else {
         timer.wait_next();
         take_commands(next);
@@ -80,6 +109,7 @@ class SimulatorNode {
       sim_.step();
       publish();
     }
+    if (udp_) log_link_counters();
     return 0;
   }
 
@@ -88,7 +118,7 @@ class SimulatorNode {
   /// them (a VOLATILE sample written before the match would be lost, and the run with it).
   bool wait_for_controller() {
     log::info("lockstep: waiting for a device/command writer and a device/state reader");
-    while (state_out_.matched() == 0 || commands_.matched() == 0) {
+    while (state_out_->matched() == 0 || commands_->matched() == 0) {
       if (ctx_.shutdown().wait_for(5ms)) return false;
     }
     log::info("lockstep: controller matched, starting at tick ", sim_.tick());
@@ -107,7 +137,10 @@ class SimulatorNode {
     if (drive_mode_ == DriveMode::kDamp) bits |= status::STATUS_DAMPING;
     to_message(sim_.readings(), stamp_ns(tick), bits, static_cast<uint32_t>(missed_.load()),
                state_msg_);
-    state_out_.publish(state_msg_);
+    if (udp_)
+      send_state();
+    else
+      state_out_->publish(state_msg_);
     if (config_.device.publish_truth) {
       to_message(sim_.truth(), stamp_ns(tick), truth_msg_);
       truth_out_.publish(truth_msg_);
@@ -119,7 +152,7 @@ class SimulatorNode {
   void wait_for_command(uint64_t next) {
     const auto timeout =
         std::chrono::nanoseconds(static_cast<int64_t>(config_.device.lockstep_timeout_s * 1e9));
-    const auto r = commands_.wait_for_tick(next, timeout, command_msg_);
+    const auto r = wait_for_command_sample(next, timeout);
     if (r == bus::WaitResult::kSample) {
       consider(command_msg_, next);
     } else if (r == bus::WaitResult::kTimeout) {
@@ -131,10 +164,42 @@ class SimulatorNode {
     }
   }
 
+  /// Lockstep: the first command with a tick in [next, next + max_lead_ticks] into
+  /// command_msg_ (or the last one returned, if its tick is in that window). Not
+  /// bus::Reader::wait_for_tick: that keeps returning the newest sample ever taken while its
+  /// tick is >= next, so one command from the far future (a stray writer's) would be returned,
+  /// and refused, at every tick while the real commands went by unseen. Here a command beyond
+  /// the window is refused and counted once, and dropped.
+  bus::WaitResult wait_for_command_sample(uint64_t next, std::chrono::nanoseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const uint64_t last = next + static_cast<uint64_t>(config_.device.commands.max_lead_ticks);
+    if (have_last_returned_ && last_returned_.tick() >= next && last_returned_.tick() <= last) {
+      command_msg_ = last_returned_;
+      return bus::WaitResult::kSample;
+    }
+    for (;;) {
+      while (commands_->take_one(command_msg_)) {
+        if (command_msg_.tick() < next) {  // its tick has passed: dropped, counted
+          stale_.fetch_add(1);
+          continue;
+        }
+        if (command_msg_.tick() > last) {
+          consider(command_msg_, next);  // refused ("from the future") and counted
+          continue;
+        }
+        last_returned_ = command_msg_;
+        have_last_returned_ = true;
+        return bus::WaitResult::kSample;
+      }
+      const bus::WaitResult r = commands_->wait(deadline - std::chrono::steady_clock::now());
+      if (r != bus::WaitResult::kSample) return r;
+    }
+  }
+
   /// Realtime: the newest command that arrived; none for `next` is a miss once armed.
   void take_commands(uint64_t next) {
     bool got = false;
-    commands_.take_each([&](const lola_msgs::msg::JointCommand& m) {
+    commands_->take_each([&](const lola_msgs::msg::JointCommand& m) {
       got = true;
       command_msg_ = m;
     });
@@ -144,7 +209,8 @@ class SimulatorNode {
       missed_.fetch_add(1);
   }
 
-  void consider(const lola_msgs::msg::JointCommand& m, uint64_t now) {
+  /// True if the command passed the checks and is now applied.
+  bool consider(const lola_msgs::msg::JointCommand& m, uint64_t now) {
     device::from_message(m, incoming_);
     const device::CommandCheck check = checker_.check(incoming_, now, applied_);
     if (!check.ok()) {
@@ -154,12 +220,132 @@ class SimulatorNode {
       last_reject_tick_ = now;
       ctx_.health().set_state(bus::HealthState::kDegraded,
                               std::string("rejected command: ") + check.reason.data());
-      return;
+      return false;
     }
     if (check.verdict == device::CommandVerdict::kClamped) clamped_.fetch_add(1);
     accepted_.fetch_add(1);
     last_command_tick_ = applied_.tick;
     watchdog_.command_accepted(now);
+    return true;
+  }
+
+  // --- The wire protocol over UDP (device.link.device = udp://HOST:PORT) -------------------
+  // The robot's rules (docs/hardware_protocol.md section 7) are lola::hardware_protocol::
+  // RobotLink's; a command that passes them goes through the same consider() as a
+  // device/command sample, so both paths check and apply commands alike.
+
+  void open_link() {
+    const DeviceLinkConfig& c = config_.device.link;
+    link_.open(hp::parse_udp_address(c.device), hp::parse_udp_address(c.controller), c.faults);
+    std::random_device entropy;
+    session_ = entropy();
+    sequence_ = entropy();
+    epoch_ns_ = bus::monotonic_ns();
+    log::info("device: wire protocol v", hp::kVersion, " on udp ", c.device, " (local port ",
+              link_.local_port(), "), STATE frames to ", c.controller,
+              c.faults.any() ? " with injected faults" : "");
+    auto& h = ctx_.health();
+    link_counters_ = {&h.counter("link.states_sent"),          &h.counter("link.commands_lost"),
+                      &h.counter("link.commands_duplicated"),  &h.counter("link.commands_reordered"),
+                      &h.counter("link.commands_late"),        &h.counter("link.commands_corrupted"),
+                      &h.counter("link.commands_wrong_version"), &h.counter("link.injected_dropped"),
+                      &h.counter("link.injected_corrupted"),   &h.counter("link.injected_duplicated"),
+                      &h.counter("link.injected_reordered"),   &h.counter("link.resends")};
+  }
+
+  void log_link_counters() const {
+    const hp::LinkCounters& l = robot_link_.counters();
+    const hp::UdpCounters& u = link_.counters();
+    log::info("link counters: states_sent ", u.sent, " injected_dropped ", u.dropped,
+              " injected_corrupted ", u.corrupted, " injected_duplicated ", u.duplicated,
+              " injected_reordered ", u.reordered, " resends ", resends_, " commands_accepted ",
+              l.commands_accepted, " commands_lost ", l.commands_lost, " commands_duplicated ",
+              l.commands_duplicated, " commands_reordered ", l.commands_reordered,
+              " commands_late ", l.commands_late, " commands_rejected ", l.commands_rejected,
+              " commands_corrupted ", l.commands_corrupted, " commands_wrong_version ",
+              l.commands_wrong_version, " commands_missed ", robot_link_.commands_missed());
+  }
+
+  int64_t robot_ns() const { return bus::monotonic_ns() - epoch_ns_; }
+
+  /// STATE(tick) from state_msg_ (a new sequence number each time, also for a resend).
+  void send_state() {
+    hardware_bridge::to_frame(state_msg_, state_frame_);
+    state_frame_.header.session = session_;
+    state_frame_.header.sequence = sequence_++;
+    robot_link_.fill(state_frame_, robot_ns());
+    const std::size_t n = hp::encode(state_frame_, tx_.data(), tx_.size());
+    link_.send(tx_.data(), n);
+    const hp::LinkCounters& l = robot_link_.counters();
+    const hp::UdpCounters& u = link_.counters();
+    const int64_t values[] = {static_cast<int64_t>(u.sent), l.commands_lost, l.commands_duplicated,
+                              l.commands_reordered, l.commands_late, l.commands_corrupted,
+                              l.commands_wrong_version, static_cast<int64_t>(u.dropped),
+                              static_cast<int64_t>(u.corrupted),
+                              static_cast<int64_t>(u.duplicated),
+                              static_cast<int64_t>(u.reordered), resends_};
+    for (std::size_t i = 0; i < link_counters_.size(); ++i)
+      link_counters_[i]->store(values[i], std::memory_order_relaxed);
+  }
+
+  /// Reads every COMMAND frame there at tick `now`; true if one for a tick >= now was applied.
+  bool receive_frames(uint64_t now) {
+    bool answered = false;
+    bool foreign = false;
+    long n;
+    while ((n = link_.receive(rx_.data(), rx_.size(), &foreign)) >= 0) {
+      const std::size_t size = std::min(static_cast<std::size_t>(n), rx_.size());
+      const hp::CommandVerdict v = robot_link_.receive(rx_.data(), size, foreign, now, frame_in_);
+      if (v == hp::CommandVerdict::kTooEarly) rejected_.fetch_add(1);
+      if (v != hp::CommandVerdict::kCandidate) continue;
+      hardware_bridge::to_message(frame_in_, command_msg_);
+      if (consider(command_msg_, now)) {
+        robot_link_.accept(frame_in_, now, robot_ns());
+        if (frame_in_.header.tick >= now) answered = true;
+      } else {
+        robot_link_.reject();
+      }
+    }
+    return answered;
+  }
+
+  /// Realtime over UDP: the frames that arrived; none for `next` is a miss once armed.
+  void take_frames(uint64_t next) {
+    receive_frames(next);
+    robot_link_.begin_tick(next);
+    missed_.store(robot_link_.commands_missed());
+  }
+
+  /// Lockstep over UDP: the COMMAND frame answering STATE(next - 1), i.e. one for tick
+  /// >= next. STATE(next - 1) is sent again every lockstep_resend_s meanwhile (a lost frame
+  /// costs that, not the timeout). Before the first accepted command (the controller is not
+  /// up yet) it waits without a timeout, as the DDS path waits for a matched controller; after
+  /// it, lockstep_timeout_s as on the DDS path: the tick advances on the last command.
+  void wait_for_frame(uint64_t next) {
+    const int64_t timeout_ns = static_cast<int64_t>(config_.device.lockstep_timeout_s * 1e9);
+    const int64_t resend_ns = static_cast<int64_t>(config_.device.link.lockstep_resend_s * 1e9);
+    const int64_t start = bus::monotonic_ns();
+    int64_t resend_at = start + resend_ns;
+    while (!ctx_.shutdown().requested()) {
+      if (receive_frames(next)) return;
+      const int64_t now = bus::monotonic_ns();
+      if (robot_link_.has_command() && now - start >= timeout_ns) {
+        const int64_t n = lockstep_timeouts_.fetch_add(1) + 1;
+        if (log::worth_logging(n))
+          log::warn("lockstep: no command frame for tick ", next, " within ",
+                    config_.device.lockstep_timeout_s, " s; advancing on the last one (", n,
+                    " timeouts so far)");
+        return;
+      }
+      if (now >= resend_at) {
+        ++resends_;
+        send_state();
+        resend_at = now + resend_ns;
+      }
+      const int64_t until = std::min(resend_at, robot_link_.has_command() ? start + timeout_ns
+                                                                          : resend_at);
+      link_.wait_readable(std::chrono::nanoseconds(std::clamp<int64_t>(until - now, 0, 5'000'000)));
+    }
   }
 
   /// The watchdog overrides the commanded mode when commands stop.
@@ -261,6 +447,7 @@ class SimulatorNode {
           applied_.position = sim_.robot().description.nominal_posture();
           applied_.velocity.setZero();
           watchdog_.reset();
+          robot_link_.reset();
           last_command_tick_ = 0;
           log::info("sim/control: reset to the nominal posture, tick 0");
           publish();
@@ -278,23 +465,38 @@ class SimulatorNode {
   bus::NodeContext& ctx_;
   const SimNodeConfig& config_;
   const bool lockstep_;
+  const bool udp_;  // the wire protocol over UDP instead of the DDS device topics
   bool paused_;  // before the first RUN when device.start_paused, or after a PAUSE
   uint64_t paused_waits_ = 0;  // 10 ms waits while paused: the state is republished every 10th
   RobotSimulation sim_;
   device::CommandChecker checker_;
   device::DeviceWatchdog watchdog_;
-  bus::Writer<lola_msgs::msg::DeviceStatePubSubType> state_out_;
+  std::optional<bus::Writer<lola_msgs::msg::DeviceStatePubSubType>> state_out_;  // DDS device
   bus::Writer<lola_msgs::msg::GroundTruthPubSubType> truth_out_;
-  bus::Reader<lola_msgs::msg::JointCommandPubSubType> commands_;
+  std::optional<bus::Reader<lola_msgs::msg::JointCommandPubSubType>> commands_;  // DDS device
+  lola_msgs::msg::JointCommand last_returned_{};  // wait_for_command_sample's last answer
+  bool have_last_returned_ = false;
   bus::Reader<lola_msgs::msg::PushCommandPubSubType> pushes_;
   bus::Reader<lola_msgs::msg::SimControlPubSubType> control_;
   std::atomic<int64_t>& accepted_;
   std::atomic<int64_t>& clamped_;
   std::atomic<int64_t>& rejected_;
+  std::atomic<int64_t>& stale_;  // lockstep: commands for a tick already passed, dropped unread
   std::atomic<int64_t>& missed_;
   std::atomic<int64_t>& lockstep_timeouts_;
   std::atomic<int64_t>& pushes_applied_;
   std::atomic<int64_t>& pushes_rejected_;
+  // UDP device
+  hp::RobotLink robot_link_;
+  hp::UdpEndpoint link_;
+  hp::StateFrame state_frame_;
+  hp::CommandFrame frame_in_;
+  std::array<uint8_t, hp::kMaxFrameSize> tx_{};
+  std::array<uint8_t, 2048> rx_{};  // larger than any frame: an oversized one is seen as such
+  uint32_t session_ = 0, sequence_ = 0;
+  int64_t epoch_ns_ = 0;  // the robot clock's zero (echo delays)
+  int64_t resends_ = 0;   // lockstep: STATE frames sent again
+  std::array<std::atomic<int64_t>*, 12> link_counters_{};
 
   lola_msgs::msg::DeviceState state_msg_{};
   lola_msgs::msg::GroundTruth truth_msg_{};

@@ -182,7 +182,9 @@ NodeContext::NodeContext(std::string name, const CommonOptions& options, Shutdow
   p.domain_id = options.domain_id;
   p.qos_file = options.qos_file;
   p.profile = options.participant_profile;
+  p.participant_id = options.participant_id;
   p.name = name_;
+  p.security = security_from_environment(name_);  // LOLA_SECURITY_DIR (compose --secure)
   participant_ = std::make_unique<Participant>(p);
   health_ = std::make_unique<HealthReporter>(*participant_, name_);
 }
@@ -251,6 +253,7 @@ int NodeMain::parse_command_line(int argc, char** argv) {
   log::set_level(*level);
   try {
     if (options_.domain_id < 0) options_.domain_id = domain_from_environment();
+    options_.participant_id = participant_id_from_environment();
   } catch (const BusError& e) {
     log::error(e.what());
     return 1;

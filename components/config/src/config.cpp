@@ -1,5 +1,6 @@
 #include "lola/config/config.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -41,6 +42,34 @@ YAML::Node read_yaml_file(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return parse_yaml(text.str(), path);
+}
+
+int line_of_key(const std::string& path, const std::string& key_path) {
+  YAML::Node node;
+  try {
+    node = read_yaml_file(path);
+  } catch (const ConfigError&) {
+    return 0;
+  }
+  int line = 0;
+  std::size_t begin = 0;
+  while (begin <= key_path.size()) {
+    const std::size_t end = std::min(key_path.find('.', begin), key_path.size());
+    const std::string part = key_path.substr(begin, end - begin);
+    if (!node.IsMap()) return 0;
+    bool found = false;
+    for (const auto& entry : node) {
+      if (entry.first.Scalar() == part) {
+        line = entry.first.Mark().line + 1;
+        node = entry.second;
+        found = true;
+        break;
+      }
+    }
+    if (!found) return 0;
+    begin = end + 1;
+  }
+  return line;
 }
 
 Reader::Reader(YAML::Node node, std::string file, std::string key_path)

@@ -76,8 +76,29 @@ bool CommandGate::on_device_tick(uint64_t state_tick, device::JointSetpoints& ou
   }
   // The controller answers sample k with the command for k + 1 after this call, so sample k
   // checks the command for tick k (the answer to sample k - 1): a miss only if that is absent.
-  if (last_.tick >= state_tick) return false;
-  const uint64_t silent = state_tick + 1 - last_.tick;
+  // (Or the gate answered the rejected sample before: that answer is the command for tick.)
+  if (last_.tick >= state_tick || answered_rejected_ == state_tick) return false;
+  substitute(state_tick, out);
+  return true;
+}
+
+bool CommandGate::on_rejected_device_tick(uint64_t state_tick, device::JointSetpoints& out) {
+  out.tick = state_tick + 1;
+  out.state_tick = state_tick;
+  if (mode_ == GateMode::kIdle) {
+    if (!has_idle_position()) return false;  // no posture known yet: nothing safe to send
+    out.mode = static_cast<uint8_t>(device::DriveCommandMode::kHold);
+    out.position = idle_position_;
+    out.velocity.setZero();
+    return true;
+  }
+  substitute(state_tick, out);
+  answered_rejected_ = out.tick;
+  return true;
+}
+
+void CommandGate::substitute(uint64_t state_tick, device::JointSetpoints& out) {
+  const uint64_t silent = state_tick + 1 - last_.tick;  // ticks since the last command
   ++misses_;
   out.velocity = last_.velocity;
   if (silent <= static_cast<uint64_t>(config_.extrapolate_ticks)) {
@@ -91,7 +112,6 @@ bool CommandGate::on_device_tick(uint64_t state_tick, device::JointSetpoints& ou
     out.position = last_.position;
     out.velocity.setZero();
   }
-  return true;
 }
 
 }  // namespace lola::hal

@@ -93,6 +93,7 @@ class HalNode {
         samples_duplicate_(ctx.health().counter("samples_duplicate")),
         commands_forwarded_(ctx.health().counter("commands_forwarded")),
         commands_rejected_(ctx.health().counter("commands_rejected")),
+        commands_clamped_(ctx.health().counter("commands_clamped")),
         commands_synthesized_(ctx.health().counter("commands_synthesized")),
         controller_misses_(ctx.health().counter("controller_misses")) {
     const int n = robot.model.joint_count();
@@ -155,10 +156,21 @@ class HalNode {
       snprintf(last_problem_.data(), last_problem_.size(), "rejected device/state: %s",
                converter_.reason());
       last_problem_ns_ = bus::monotonic_ns();
+      // Nobody downstream sees this tick, so the hal answers it (hold by the miss rules): the
+      // device is not left waiting, a lockstep one not for its timeout. Only the device's
+      // next tick (after the last accepted or answered one): a stray sample of another tick
+      // gets no answer.
+      if (have_sample_ && raw_.tick == answered_tick_ + 1 &&
+          gate_.on_rejected_device_tick(raw_.tick, outgoing_)) {
+        answered_tick_ = raw_.tick;
+        commands_synthesized_.fetch_add(1, std::memory_order_relaxed);
+        forward();
+      }
       return;
     }
     samples_accepted_.fetch_add(1, std::memory_order_relaxed);
     have_sample_ = true;
+    answered_tick_ = sample_.tick;
     last_sample_ns_ = bus::monotonic_ns();
     to_message(sample_, sensors_msg_);
     sensors_out_.publish(sensors_msg_);
@@ -185,6 +197,9 @@ class HalNode {
       last_problem_ns_ = bus::monotonic_ns();
       return;
     }
+    // Forwarded, but not as commanded: the controller asked for more than the limits.
+    if (check.verdict == device::CommandVerdict::kClamped)
+      commands_clamped_.fetch_add(1, std::memory_order_relaxed);
     forward();
   }
 
@@ -229,6 +244,7 @@ class HalNode {
   std::atomic<int64_t>& samples_duplicate_;
   std::atomic<int64_t>& commands_forwarded_;
   std::atomic<int64_t>& commands_rejected_;
+  std::atomic<int64_t>& commands_clamped_;
   std::atomic<int64_t>& commands_synthesized_;
   std::atomic<int64_t>& controller_misses_;
   DeviceSample raw_;
@@ -238,6 +254,7 @@ class HalNode {
   lola_msgs::msg::JointCommand command_msg_{};
   uint32_t sequence_ = 0;
   bool have_sample_ = false;
+  uint64_t answered_tick_ = 0;  // the last device tick accepted, or rejected and answered by the gate
   int64_t last_sample_ns_ = 0;
   int64_t last_problem_ns_ = -(1LL << 62);
   std::array<char, 200> last_problem_{};

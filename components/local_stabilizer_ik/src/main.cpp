@@ -1,6 +1,7 @@
 // lola_local_stabilizer_ik: w_id + Delta w (stabilizer) -> local stabilization -> whole-body IK ->
 // joint commands.
 #include <optional>
+#include <stdexcept>
 
 #include "lola/bus/node.hpp"
 #include "lola/device/robot_loading.hpp"
@@ -27,6 +28,18 @@ int main(int argc, char** argv) {
     robot.emplace(lola::device::load_bus_robot(urdf, robot_file));
   } catch (const lola::config::ConfigError& e) {
     lola::log::error(e.what());
+    return 1;
+  }
+  // The comfort posture is a name of the robot description: check it here, before any DDS
+  // entity exists, with the config's file, line and key (the IK would throw it later).
+  try {
+    robot->description.posture(config.algorithm.ik.null_space.comfort_posture);
+  } catch (const std::out_of_range& e) {
+    const std::string& file = node.options().config_file;
+    const char* key = "ik.null_space.comfort_posture";
+    lola::log::error(
+        lola::config::ConfigError(file, lola::config::line_of_key(file, key), key, e.what())
+            .what());
     return 1;
   }
   try {

@@ -26,6 +26,11 @@
 // stabilizer_period_ticks) without its output yet (whose estimate has not come yet) is held
 // back and answered when that input arrives, or after lockstep_wait_s (counted,
 // lockstep_waits_timed_out): the run is then the same whatever the processes' timing.
+// The planner is not in the chain either: while it is matched, a sample is also held back
+// after a touchdown until a plan answers it (WalkingPlan.touchdowns_answered), and from the
+// plan's next_replan_tick on until the scheduled revision is here, so every revision arrives
+// before its start tick (replan_lead_s ahead: the observer and the mpc_stabilizer get the
+// same sample with that margin).
 //
 // Per sample: w_id(k + 1) -> to_task_targets -> StabilizerModification::apply (+ Delta w)
 // -> LocalStabilizerIk::step.
@@ -101,6 +106,7 @@ class LocalStabilizerIkNode {
         resyncs_(ctx.health().counter("resyncs")),
         plans_accepted_(ctx.health().counter("plans_accepted")),
         plans_refused_(ctx.health().counter("plans_refused")),
+        plans_late_(ctx.health().counter("plans_late")),
         touchdowns_(ctx.health().counter("touchdowns")),
         lockstep_waits_timed_out_(ctx.health().counter("lockstep_waits_timed_out")),
         compute_us_max_(ctx.health().counter("compute_us_max")),
@@ -169,9 +175,26 @@ class LocalStabilizerIkNode {
 
   void on_plan(const lola_msgs::msg::WalkingPlan& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    switch (plans_.offer(m)) {
+    const pattern::PlanFollower::Offer offer = plans_.offer(m);
+    if ((offer == pattern::PlanFollower::Offer::kAccepted ||
+         offer == pattern::PlanFollower::Offer::kStale) &&
+        m.revision() >= newest_plan_revision_) {
+      // What the planner had answered when it sent its newest plan (a touchdown answered
+      // without a new revision comes as the current revision again: kStale).
+      newest_plan_revision_ = m.revision();
+      plan_touchdowns_answered_ = std::max(plan_touchdowns_answered_, m.touchdowns_answered());
+      next_replan_tick_ = m.next_replan_tick();
+    }
+    switch (offer) {
       case pattern::PlanFollower::Offer::kAccepted:
         ++plans_accepted_;
+        // A revision that starts at a tick already answered is followed from the next one:
+        // the old plan ran a few ticks too long (in lockstep, the run depends on timing).
+        if (have_commanded_ && m.start_tick() <= last_state_tick_) {
+          ++plans_late_;
+          log::warn("plan revision ", m.revision(), " from tick ", m.start_tick(),
+                    " arrived after tick ", last_state_tick_, " was answered");
+        }
         break;
       case pattern::PlanFollower::Offer::kStale:
         break;
@@ -182,6 +205,7 @@ class LocalStabilizerIkNode {
         note_problem("plan refused: " + plans_.problem());
         break;
     }
+    answer_deferred(false);
   }
 
   // A solve of the mpc_stabilizer: queued until its apply_tick.
@@ -216,6 +240,10 @@ class LocalStabilizerIkNode {
   // command tick once the stabilizer runs, the estimate of the tick once the observer runs)?
   bool inputs_ready(uint64_t tick) const {
     if (config_.time_mode != "lockstep" || !stabilizer_in_ || !estimate_in_) return true;
+    if (plan_in_->matched() > 0 && plans_.has_plan() &&
+        (touchdowns_detector_.count() > plan_touchdowns_answered_ ||
+         (next_replan_tick_ != 0 && tick >= next_replan_tick_)))
+      return false;
     const uint64_t command_tick = tick + 1;
     const auto period = static_cast<uint64_t>(config_.stabilizer_period_ticks);
     const auto delay = static_cast<uint64_t>(config_.stabilizer_delay_ticks);
@@ -232,7 +260,7 @@ class LocalStabilizerIkNode {
     if (!timed_out && !inputs_ready(deferred_.tick())) return;
     if (timed_out) {
       ++lockstep_waits_timed_out_;
-      log::warn("sensor tick ", deferred_.tick(), ": no stabilizer output / estimate after ",
+      log::warn("sensor tick ", deferred_.tick(), ": no stabilizer output / estimate / plan after ",
                 config_.lockstep_wait_s, " s: answered without");
     }
     deferred_valid_ = false;
@@ -338,6 +366,13 @@ class LocalStabilizerIkNode {
       modification_msg_.touchdown_tick(td.tick);
       modification_msg_.touchdown_position() = {td.position.x(), td.position.y(), td.position.z()};
       modification_msg_.touchdown_yaw(td.yaw);
+      // The CoM offset executed at the touchdown's tick, kept with it: the planner starts the
+      // re-anchored CoM from it, and the sample it reads may be a later one (latched, last 1),
+      // whose com_offset depends on when it read.
+      const Eigen::Vector2d com = modification_.com_offset();
+      const Eigen::Vector2d com_rate = modification_.com_velocity_offset();
+      modification_msg_.touchdown_com_offset() = {com.x(), com.y()};
+      modification_msg_.touchdown_com_velocity_offset() = {com_rate.x(), com_rate.y()};
     }
     // Every modification_period on ticks divisible by it (the mpc_stabilizer in lockstep
     // waits for the one of its solve's tick), and at each touchdown.
@@ -435,6 +470,7 @@ class LocalStabilizerIkNode {
   std::atomic<int64_t>& resyncs_;
   std::atomic<int64_t>& plans_accepted_;
   std::atomic<int64_t>& plans_refused_;
+  std::atomic<int64_t>& plans_late_;  // accepted after their start tick was answered
   std::atomic<int64_t>& touchdowns_;
   std::atomic<int64_t>& lockstep_waits_timed_out_;
   std::atomic<int64_t>& compute_us_max_;
@@ -459,6 +495,9 @@ class LocalStabilizerIkNode {
   uint64_t last_modification_tick_ = 0;
   bool stabilizer_seen_ = false;  // a stabilizer output was accepted
   uint64_t last_apply_tick_ = 0;  // the newest accepted output's apply_tick
+  uint32_t newest_plan_revision_ = 0;      // of the plans received (accepted or again)
+  uint32_t plan_touchdowns_answered_ = 0;  // the newest plan's touchdowns_answered
+  uint64_t next_replan_tick_ = 0;          // the newest plan's next_replan_tick
   lola_msgs::msg::SensorState deferred_{};  // lockstep: a sample waiting for its inputs
   bool deferred_valid_ = false;
   int64_t deferred_since_ns_ = 0;

@@ -428,8 +428,10 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
 void StabilizerModification::apply(uint64_t tick, const pattern::WalkingPattern& plan,
                                    const pattern::PatternSample& sample, TaskTargets& targets) {
   if (have_tick_ && (tick < last_tick_ || tick - last_tick_ > kMaxTickGap)) reset();
+  bool switched = false;
   if (revision_count_ == 0 ||
       revisions_[(revision_next_ + kRevisionMemory - 1) % kRevisionMemory] != plan.revision) {
+    switched = revision_count_ > 0;
     revisions_[revision_next_] = plan.revision;
     revision_next_ = (revision_next_ + 1) % kRevisionMemory;
     revision_count_ = std::min(revision_count_ + 1, kRevisionMemory);
@@ -440,6 +442,15 @@ void StabilizerModification::apply(uint64_t tick, const pattern::WalkingPattern&
   have_tick_ = true;
   last_tick_ = tick;
   update_fade(ticks);
+  // A revision that took over the CoM modification at its start (header comment). Only at
+  // the switch itself: a plan already running when this process started is left alone.
+  if (switched && engaged_ && tick >= plan.start_tick && tick - plan.start_tick <= kAbsorbWindowTicks &&
+      (plan.absorbed_com_offset.squaredNorm() > 0.0 || plan.absorbed_com_velocity_offset.squaredNorm() > 0.0)) {
+    const double scale = ratio_ * std::max(weight_, 0.5);
+    body_offset_ -= plan.absorbed_com_offset / scale;
+    body_velocity_ -= plan.absorbed_com_velocity_offset / scale;
+    ++counters_.com_offsets_absorbed;
+  }
 
   if (!engaged_) {
     if (!has_current_ || current_.mode == StabilizerMode::kOff) return;

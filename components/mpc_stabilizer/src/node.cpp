@@ -228,9 +228,11 @@ class MpcStabilizerNode {
         input_.inclination_rate = phid;
         // z, zdot, d per direction: the observer's frame heads along the feet's mean yaw,
         // the horizon's along the stance foot's; the difference is ignored.
-        input_.z = {sx[0], sy[0]};
-        input_.zd = {sx[2], sy[2]};
-        input_.disturbance = {sx[4], sy[4]};
+        if (config_.estimate_states == "all") {
+          input_.z = {sx[0], sy[0]};
+          input_.zd = {sx[2], sy[2]};
+          input_.disturbance = {sx[4], sy[4]};
+        }
         ++estimates_used_;
       }
     }

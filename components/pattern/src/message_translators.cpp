@@ -26,6 +26,10 @@ void to_message(const WalkingPattern& p, lola_msgs::msg::WalkingPlan& m) {
   m.step_time_s(p.step_time_s);
   m.double_support_ratio(p.double_support_ratio);
   m.com_height_m(p.com_height_m);
+  for (int axis = 0; axis < 2; ++axis) {
+    m.absorbed_com_offset()[axis] = p.absorbed_com_offset[axis];
+    m.absorbed_com_velocity_offset()[axis] = p.absorbed_com_velocity_offset[axis];
+  }
   auto& segments = m.segments();
   segments.resize(p.segments().size());
   for (std::size_t i = 0; i < segments.size(); ++i) {
@@ -69,6 +73,9 @@ PatternCheck from_message(const lola_msgs::msg::WalkingPlan& m, WalkingPattern& 
   p.step_time_s = m.step_time_s();
   p.double_support_ratio = m.double_support_ratio();
   p.com_height_m = m.com_height_m();
+  p.absorbed_com_offset = {m.absorbed_com_offset()[0], m.absorbed_com_offset()[1]};
+  p.absorbed_com_velocity_offset = {m.absorbed_com_velocity_offset()[0],
+                                    m.absorbed_com_velocity_offset()[1]};
   p.assign_segments(m.segments(), to_segment);
   p.footsteps.resize(m.footsteps().size());
   for (std::size_t i = 0; i < m.footsteps().size(); ++i) {

@@ -35,6 +35,15 @@ PatternCheck validate(const WalkingPattern& p) {
   if (!std::isfinite(p.com_height_m) || p.com_height_m <= 0.0) {
     return fail("com_height_m ", p.com_height_m, " is not a positive number");
   }
+  if (!p.absorbed_com_offset.allFinite() || !p.absorbed_com_velocity_offset.allFinite()) {
+    return fail("absorbed_com_offset or absorbed_com_velocity_offset is not finite");
+  }
+  // A stabilizer's CoM modification is centimetres (local_stabilizer_ik clamps it at 0.1 m).
+  if (p.absorbed_com_offset.norm() > 0.5 || p.absorbed_com_velocity_offset.norm() > 2.0) {
+    return fail("absorbed_com_offset |", p.absorbed_com_offset.norm(),
+                "| m or absorbed_com_velocity_offset |", p.absorbed_com_velocity_offset.norm(),
+                "| m/s is beyond 0.5 m, 2 m/s");
+  }
   for (int ci = 0; ci < kChannelCount; ++ci) {
     const Channel c = static_cast<Channel>(ci);
     const int n = p.segment_count(c);

@@ -270,11 +270,29 @@ class PlannerNode {
     answer(m, effective_tick(m.tick()));
   }
 
+  /// A WALK velocity beyond the configured bounds is refused at the boundary, not clamped: a
+  /// clamped 20 m/s request from a stray writer would still make the robot walk at full speed.
+  bool within_velocity_limits(const Command& c, std::string& problem) const {
+    if (c.mode != Command::Mode::kWalk) return true;
+    const auto& l = config_.planner.limits;
+    const auto& v = c.velocity;
+    if (v.vx <= l.max_forward_velocity && v.vx >= -l.max_backward_velocity &&
+        std::abs(v.vy) <= l.max_lateral_velocity && std::abs(v.yaw_rate) <= l.max_yaw_rate)
+      return true;
+    problem = "WALK velocity (" + std::to_string(v.vx) + ", " + std::to_string(v.vy) + ", " +
+              std::to_string(v.yaw_rate) + ") is outside the limits (forward " +
+              std::to_string(l.max_forward_velocity) + ", backward " +
+              std::to_string(l.max_backward_velocity) + ", lateral " +
+              std::to_string(l.max_lateral_velocity) + " m/s, yaw rate " +
+              std::to_string(l.max_yaw_rate) + " rad/s)";
+    return false;
+  }
+
   /// Answers a command; true if that published a new plan.
   bool answer(const lola_msgs::msg::UserCommand& m, Tick tick) {
     Command c;
     std::string problem;
-    if (!to_command(m, c, problem)) {
+    if (!to_command(m, c, problem) || !within_velocity_limits(c, problem)) {
       ++commands_rejected_;
       log::warn("user/command ", m.sequence_number(), " rejected: ", problem);
       return false;
@@ -296,30 +314,47 @@ class PlannerNode {
     td.step_index = m.touchdown_step_index();
     td.side = m.touchdown_side() == 0 ? Foot::kLeft : Foot::kRight;
     td.pose = {m.touchdown_position()[0], m.touchdown_position()[1], m.touchdown_yaw()};
+    // The CoM offset of the touchdown's tick, not the sample's: the sample read may be a later
+    // one (the topic keeps the last), and which one depends on when this process read it.
+    td.com_offset = {m.touchdown_com_offset()[0], m.touchdown_com_offset()[1]};
+    td.com_velocity_offset = {m.touchdown_com_velocity_offset()[0],
+                              m.touchdown_com_velocity_offset()[1]};
+    td.com_offset_tick = static_cast<Tick>(m.touchdown_tick());
     return td;
   }
 
   void handle_modification(const lola_msgs::msg::ExecutedModification& m) {
     if (m.touchdown_count() <= last_touchdown_count_) return;  // no new touchdown
     last_touchdown_count_ = m.touchdown_count();
+    answer_touchdown(m);
+    // Every touchdown is answered on `plan` (touchdowns_answered): by the re-anchored
+    // revision, or by the current one again when the plan stays or the touchdown is ignored.
+    publish();
+  }
+
+  /// Re-anchors the following steps at the touchdown, if it is valid and changes the plan.
+  void answer_touchdown(const lola_msgs::msg::ExecutedModification& m) {
     const Touchdown td = touchdown_of(m);
     if (!std::isfinite(td.pose.x) || !std::isfinite(td.pose.y) || !std::isfinite(td.pose.yaw) ||
+        !td.com_offset.allFinite() || !td.com_velocity_offset.allFinite() ||
         m.touchdown_side() > 1) {
       ++touchdowns_ignored_;
-      log::warn("touchdown of step ", td.step_index, " ignored: not finite or no such foot");
+      log::warn("touchdown of step ", td.step_index,
+                " ignored: pose or CoM offset not finite, or no such foot");
       return;
     }
-    const PlanOutcome o = planner_.touchdown(td, effective_tick(m.touchdown_tick()));
+    const Tick at = effective_tick(m.touchdown_tick());
+    if (at != static_cast<Tick>(m.touchdown_tick()) + lead_)
+      log::warn("touchdown of step ", td.step_index, " at tick ", m.touchdown_tick(),
+                " arrived at tick ", now_, ", too late for its lead: re-anchored from tick ", at);
+    const PlanOutcome o = planner_.touchdown(td, at);
     if (o.result == PlanOutcome::Result::kUnchanged && !o.reason.empty()) {
       ++touchdowns_ignored_;
       log::warn(o.reason);
       return;
     }
     note(o, "touchdown of step " + std::to_string(td.step_index));
-    if (o.result == PlanOutcome::Result::kNewPlan) {
-      ++reanchors_;
-      publish();
-    }
+    if (o.result == PlanOutcome::Result::kNewPlan) ++reanchors_;
   }
 
   void note(const PlanOutcome& o, const std::string& what) {
@@ -337,6 +372,11 @@ class PlannerNode {
     pattern::to_message(planner_.pattern(), message_);
     message_.tick(now_);
     message_.stamp_ns(stamp_ns_);
+    message_.touchdowns_answered(last_touchdown_count_);
+    // extend_until() publishes the extension starting at E once now + lead reaches E.
+    const auto extension = planner_.next_extension();
+    message_.next_replan_tick(
+        extension ? static_cast<uint64_t>(std::max<Tick>(*extension - lead_, 1)) : 0);
     if (plan_out_.publish(message_)) ++plans_published_;
     log::debug("plan revision ", message_.revision(), " from tick ", message_.start_tick(), ": ",
                message_.segments().size(), " segments, ", message_.footsteps().size(),

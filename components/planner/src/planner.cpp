@@ -299,7 +299,8 @@ PlanOutcome Planner::touchdown(const Touchdown& touchdown, Tick tick) {
   if (error < config_.replan.reanchor_threshold_m &&
       yaw_error < config_.replan.reanchor_yaw_threshold_rad)
     return {};
-  Reanchor reanchor{touchdown.step_index, planned, touchdown.pose};
+  Reanchor reanchor{touchdown.step_index, planned, touchdown.pose, touchdown.com_offset,
+                    touchdown.com_velocity_offset, touchdown.com_offset_tick};
   reanchor.actual.yaw = planned.yaw + wrap_angle(touchdown.pose.yaw - planned.yaw);  // unwrapped
   Intent intent = intent_;
   for (std::size_t k = 0; k < intent.footsteps.size(); ++k) {
@@ -594,11 +595,19 @@ std::optional<Planner::Draft> Planner::build(Tick t_r, const Intent& intent_in,
   };
   const Channel com_channels[2] = {Channel::kComX, Channel::kComY};
   ChannelState com_start[2];
+  Eigen::Vector2d absorbed = Eigen::Vector2d::Zero(), absorbed_rate = Eigen::Vector2d::Zero();
+  if (reanchor && reanchor->com_offset.allFinite() && reanchor->com_velocity_offset.allFinite()) {
+    const double ahead = t_r > reanchor->com_offset_tick ? to_seconds(t_r - reanchor->com_offset_tick) : 0.0;
+    absorbed = reanchor->com_offset + ahead * reanchor->com_velocity_offset;
+    absorbed_rate = reanchor->com_velocity_offset;
+  }
   {
     ZmpOffset blend{t_r, t_r + blend_, {}, {}};
     const double w2 = 1.0 / (omega_ * omega_);
     for (int axis = 0; axis < 2; ++axis) {
       com_start[axis] = pattern_.evaluate(com_channels[axis], t_old);
+      com_start[axis].position += absorbed[axis];
+      com_start[axis].velocity += absorbed_rate[axis];
       // The ZMP the running plan implies, from the CoM the consumers evaluate.
       const double p = com_start[axis].position - com_start[axis].acceleration * w2;
       const double p_rate =
@@ -785,6 +794,8 @@ std::optional<Planner::Draft> Planner::build(Tick t_r, const Intent& intent_in,
   p.step_time_s = config_.timing.step_time_s;
   p.double_support_ratio = config_.timing.double_support_ratio;
   p.com_height_m = com_height_;
+  p.absorbed_com_offset = absorbed;
+  p.absorbed_com_velocity_offset = absorbed_rate;
   for (const PlannedStep& s : d.steps) {
     pattern::Footstep f;
     f.index = s.index;

@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(options.out_dir, error);
   const std::string path = (std::filesystem::path(options.out_dir) / "record.csv").string();
   std::ofstream file;
-  static char buffer[1 << 16];
-  file.rdbuf()->pubsetbuf(buffer, sizeof buffer);
+  // Unbuffered: RecordWriter buffers whole rows itself, so each of its flushes is one write(2)
+  // of complete lines and a killed process leaves no half-written buffer behind.
+  file.rdbuf()->pubsetbuf(nullptr, 0);
   file.open(path, std::ios::out | std::ios::trunc | std::ios::binary);
   if (!file) {
     lola::log::error(path, ": cannot write the record",
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
   }
   const std::string stabilizer_path =
       (std::filesystem::path(options.out_dir) / "stabilizer.csv").string();
-  std::ofstream stabilizer_file(stabilizer_path, std::ios::out | std::ios::trunc | std::ios::binary);
+  std::ofstream stabilizer_file(stabilizer_path,
+                                std::ios::out | std::ios::trunc | std::ios::binary);
   if (!stabilizer_file) {
     lola::log::error(stabilizer_path, ": cannot write the stabilizer record");
     return 1;

@@ -2,25 +2,36 @@
 // RELIABLE: no tick lost").
 //
 // Ports (QoS: each topic's default reader profile, components/bus/include/lola/bus/topics.hpp):
-//   in   rt/lola/sim/truth              GroundTruth           lola.record (RELIABLE, last 2000):
+//   in   rt/lola/sim/truth              GroundTruth           lola.record (RELIABLE, last 10000):
 //                                                             the row clock, one row per tick
 //   in   rt/lola/sensors                SensorState           lola.stream (RELIABLE)
 //   in   rt/lola/plan                   WalkingPlan           lola.latched; PlanFollower
 //   in   rt/lola/control/modification   ExecutedModification  lola.latched
 //   in   rt/lola/stabilizer             StabilizerOutput      lola.event; may be absent (optional:
 //                                                             READY does not wait for it); each
-//                                                             message also one line of stabilizer.csv
+//                                                             message also one line of
+//                                                             stabilizer.csv
 //   out  rt/lola/health                 Health                rows written, counters
-// Every input is handled on the middleware's receive thread (CallbackReader), serialized by
-// one mutex; rows are written from the truth and sensors callbacks (RowAssembler decides
-// when). READY once the truth reader is matched: every truth sample written after READY is
-// recorded.
+// Threads: the middleware's receive thread runs the callbacks (CallbackReader), which only
+// convert each sample and queue it, in arrival order, on one bounded queue (kMaxQueued events,
+// about 20 s of truth and sensors; full, it holds the receive thread up); the recording thread
+// (run()) works the queue off every 5 ms: RowAssembler (which rows, when), the plan, and
+// RecordWriter, whose buffer goes to the file in whole rows every 1000 rows or once its oldest
+// row is 1 s old: a SIGKILL loses at most about the last second (README.md, "Flush policy").
+// So neither the file nor the row work slows down the reception (measured: the recorder fell
+// 7.5 s behind a 60 s realtime run at load 12-18 when the callbacks did everything). READY once
+// a truth sample arrived: every truth sample written after READY is recorded.
 #include "node.hpp"
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <memory>
 #include <mutex>
+#include <thread>
+#include <utility>
+#include <variant>
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/pattern/plan_follower.hpp"
@@ -122,10 +133,15 @@ class RecordNode {
         stabilizer_writer_(stabilizer_writer),
         rows_(options.sensor_wait_ticks),
         rows_written_(ctx.health().counter("rows_written")),
+        rows_flushed_(ctx.health().counter("rows_flushed")),
+        ticks_missing_(ctx.health().counter("ticks_missing")),
+        flush_max_us_(ctx.health().counter("flush_max_us")),
         truth_duplicates_(ctx.health().counter("truth_duplicates")),
         rows_without_own_sensors_(ctx.health().counter("rows_without_own_sensors")),
         plans_refused_(ctx.health().counter("plans_refused")),
-        stabilizer_outputs_(ctx.health().counter("stabilizer_outputs")) {
+        stabilizer_outputs_(ctx.health().counter("stabilizer_outputs")),
+        queue_max_(ctx.health().counter("queue_max")),
+        queue_full_waits_(ctx.health().counter("queue_full_waits")) {
     using namespace lola_msgs::msg;
     plan_in_ = std::make_unique<bus::CallbackReader<WalkingPlanPubSubType>>(
         ctx.participant(), bus::topics::kPlan, [this](const WalkingPlan& m) { on_plan(m); });
@@ -155,20 +171,47 @@ class RecordNode {
       if (ctx_.shutdown().wait_for(5ms)) break;
     }
     if (!ctx_.shutdown().requested()) ctx_.announce_ready();
-    while (!ctx_.shutdown().wait_for(100ms))
-      update_health();
-    // No callback after this; then the rows still waiting for their sensors.
+    auto next_health = std::chrono::steady_clock::now();
+    int health_loops = 0;
+    while (!ctx_.shutdown().wait_for(kPoll)) {
+      process_queue();
+      const auto now = std::chrono::steady_clock::now();
+      writer_.flush_if_due(now);
+      if (now >= next_health) {
+        next_health = now + 100ms;
+        if (++health_loops % 10 == 0) stabilizer_writer_.flush();  // ~1 s (not whole-row)
+        update_health();
+      }
+    }
+    drain();
+    // Samples the middleware knows it lost (the simulator's writer dropped them from its
+    // history before this reader had them: a recorder more than 10000 ticks behind).
+    const uint64_t truth_lost = truth_in_->counters().samples_lost.load();
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      accepting_ = false;  // a callback waiting for room must not hold up the readers' deletion
+    }
+    not_full_.notify_all();
+    // No callback after this; then what they queued, then the rows waiting for their sensors.
     truth_in_.reset();
     sensors_in_.reset();
     stabilizer_in_.reset();
     modification_in_.reset();
     plan_in_.reset();
-    std::lock_guard<std::mutex> lock(mutex_);
+    process_queue();
     rows_.finish();
     write_ready_rows();
     writer_.flush();
     stabilizer_writer_.flush();
     update_counters();
+    // The summary: a gap in the rows is a tick the recorder never got (or dropped).
+    log::info(
+        "record summary: rows ", writer_.rows_written(), ", ticks ", writer_.first_tick(), "..",
+        writer_.last_tick(), ", ticks_missing ", writer_.ticks_missing(), ", tick_restarts ",
+        writer_.tick_restarts(), ", truth_samples_lost (DDS) ", truth_lost, ", truth_duplicates ",
+        rows_.truth_duplicates(), ", flushes ", writer_.flushes(), ", flush_max_us ",
+        std::chrono::duration_cast<std::chrono::microseconds>(writer_.max_flush_time()).count(),
+        ", queue_max ", queue_max_.load(), ", queue_full_waits ", queue_full_waits_.load());
     if (!writer_.ok() || !stabilizer_writer_.ok()) {
       log::error("writing the record failed");
       return 1;
@@ -177,38 +220,88 @@ class RecordNode {
   }
 
  private:
+  struct StabilizerEvent {
+    StabilizerPart part;
+    StabilizerRecord record;
+  };
+  /// One received sample, queued in arrival order for the recording thread.
+  using Event = std::variant<TruthPart, SensorPart, ModificationPart, StabilizerEvent,
+                             std::unique_ptr<lola_msgs::msg::WalkingPlan>>;
+  /// Queued events at most (about 20 s of truth and sensors, ~11 MB); a full queue holds up the
+  /// receive thread (the middleware's history then buffers, as without the queue).
+  static constexpr std::size_t kMaxQueued = 40000;
+  static constexpr auto kPoll = 5ms;  // the recording thread's period
+
+  // The callbacks (the middleware's receive thread): convert and queue, nothing more.
   void on_truth(const lola_msgs::msg::GroundTruth& m) {
     truth_seen_.store(true);
-    std::lock_guard<std::mutex> lock(mutex_);
-    from_message(m, truth_);
-    rows_.offer_truth(truth_);
-    write_ready_rows();
+    TruthPart t;
+    from_message(m, t);
+    truth_samples_.fetch_add(1);
+    push(Event(std::in_place_type<TruthPart>, t));
   }
 
   void on_sensors(const lola_msgs::msg::SensorState& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    from_message(m, sensors_);
-    rows_.offer_sensors(sensors_);
-    write_ready_rows();
+    SensorPart s;
+    from_message(m, s);
+    push(Event(std::in_place_type<SensorPart>, s));
   }
 
   void on_modification(const lola_msgs::msg::ExecutedModification& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    from_message(m, modification_);
-    rows_.offer_modification(modification_);
+    ModificationPart p;
+    from_message(m, p);
+    push(Event(std::in_place_type<ModificationPart>, p));
   }
 
   void on_stabilizer(const lola_msgs::msg::StabilizerOutput& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    from_message(m, stabilizer_);
-    rows_.offer_stabilizer(stabilizer_);
-    from_message(m, stabilizer_record_);
-    stabilizer_writer_.write(stabilizer_record_);
+    StabilizerEvent e;
+    from_message(m, e.part);
+    from_message(m, e.record);
+    push(Event(std::in_place_type<StabilizerEvent>, std::move(e)));
   }
 
   void on_plan(const lola_msgs::msg::WalkingPlan& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto offer = plans_.offer(m);
+    push(Event(std::make_unique<lola_msgs::msg::WalkingPlan>(m)));
+  }
+
+  void push(Event&& event) {
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    if (accepting_ && queue_.size() >= kMaxQueued) {
+      queue_full_waits_.fetch_add(1);
+      not_full_.wait(lock, [&] { return queue_.size() < kMaxQueued || !accepting_; });
+    }
+    queue_.push_back(std::move(event));
+    if (static_cast<int64_t>(queue_.size()) > queue_max_.load())
+      queue_max_.store(static_cast<int64_t>(queue_.size()));
+  }
+
+  // The recording thread (run()): everything below queue_ is its own.
+  void process_queue() {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      batch_.swap(queue_);
+    }
+    not_full_.notify_all();
+    for (Event& event : batch_)
+      std::visit([this](auto& e) { handle(e); }, event);
+    batch_.clear();
+  }
+
+  void handle(const TruthPart& t) {
+    rows_.offer_truth(t);
+    write_ready_rows();
+  }
+  void handle(const SensorPart& s) {
+    rows_.offer_sensors(s);
+    write_ready_rows();
+  }
+  void handle(const ModificationPart& m) { rows_.offer_modification(m); }
+  void handle(const StabilizerEvent& e) {
+    rows_.offer_stabilizer(e.part);
+    stabilizer_writer_.write(e.record);
+  }
+  void handle(const std::unique_ptr<lola_msgs::msg::WalkingPlan>& plan) {
+    const auto offer = plans_.offer(*plan);
     if (offer == pattern::PlanFollower::Offer::kRefused ||
         offer == pattern::PlanFollower::Offer::kOverflow) {
       ++plans_refused_;
@@ -216,7 +309,48 @@ class RecordNode {
     }
   }
 
-  /// Under mutex_.
+  /// After SIGINT/SIGTERM, before the readers go: a recorder that lags behind the truth stream
+  /// (a loaded machine; compose stops it while the simulator still runs) works off what is
+  /// still coming, so that the ticks published before the stop are in the file. It goes on
+  /// while truth samples arrive faster than the real-time pace (more than kCaughtUpSamples per
+  /// kDrainWindow: a backlog), at most kDrainMax (below compose's 3 s between SIGINT and
+  /// SIGTERM). A caught-up recorder stops after one window; with the simulator stopped, after
+  /// two empty ones (one can be a receive thread held up by the machine). What was received is
+  /// recorded in any case (the queue is worked off after the readers are gone).
+  void drain() {
+    constexpr auto kDrainWindow = 100ms;
+    constexpr int64_t kCaughtUpSamples = 150;  // 1.5x the 100 samples of 1 kHz in 100 ms
+    constexpr auto kDrainMax = 2s;
+    const auto start = std::chrono::steady_clock::now();
+    const int64_t first = truth_samples_.load();
+    int64_t last = first;
+    int empty_windows = 0;
+    for (;;) {
+      const auto window_end = std::chrono::steady_clock::now() + kDrainWindow;
+      while (std::chrono::steady_clock::now() < window_end) {
+        std::this_thread::sleep_for(kPoll);
+        process_queue();
+        writer_.flush_if_due(RecordWriter::Clock::now());
+      }
+      const int64_t in_window = truth_samples_.load() - last;
+      last += in_window;
+      const auto spent = std::chrono::steady_clock::now() - start;
+      empty_windows = in_window == 0 ? empty_windows + 1 : 0;
+      if ((in_window > 0 && in_window <= kCaughtUpSamples) || empty_windows >= 2) break;
+      if (spent >= kDrainMax) {
+        log::warn("shutdown: still ", in_window, " truth samples per 100 ms after ",
+                  std::chrono::duration_cast<std::chrono::milliseconds>(spent).count(),
+                  " ms of draining; stopping (the rest is not recorded)");
+        break;
+      }
+    }
+    log::info("shutdown: ", last - first, " truth samples more in ",
+              std::chrono::duration_cast<std::chrono::milliseconds>(
+                  std::chrono::steady_clock::now() - start)
+                  .count(),
+              " ms of draining");
+  }
+
   void write_ready_rows() {
     while (rows_.next_row(row_)) {
       planned_at(plans_, row_.truth.tick, plan_sample_, row_.plan);
@@ -225,9 +359,12 @@ class RecordNode {
     }
   }
 
-  /// Under mutex_.
   void update_counters() {
     rows_written_.store(static_cast<int64_t>(writer_.rows_written()));
+    rows_flushed_.store(static_cast<int64_t>(writer_.rows_flushed()));
+    ticks_missing_.store(writer_.ticks_missing());
+    flush_max_us_.store(
+        std::chrono::duration_cast<std::chrono::microseconds>(writer_.max_flush_time()).count());
     truth_duplicates_.store(rows_.truth_duplicates());
     rows_without_own_sensors_.store(rows_.rows_without_own_sensors());
     stabilizer_outputs_.store(static_cast<int64_t>(stabilizer_writer_.rows_written()));
@@ -235,7 +372,6 @@ class RecordNode {
   }
 
   void update_health() {
-    std::lock_guard<std::mutex> lock(mutex_);
     update_counters();
     if (!writer_.ok() || !stabilizer_writer_.ok()) {
       ctx_.health().set_state(bus::HealthState::kFault, "writing the record failed");
@@ -249,22 +385,27 @@ class RecordNode {
   bus::NodeContext& ctx_;
   RecordWriter& writer_;
   StabilizerWriter& stabilizer_writer_;
-  std::mutex mutex_;  // guards everything below (the receive callbacks and the health loop)
+  std::mutex queue_mutex_;  // guards queue_ and accepting_ (receive thread and recording thread)
+  std::condition_variable not_full_;
+  std::deque<Event> queue_;
+  bool accepting_ = true;
+  std::deque<Event> batch_;  // the recording thread's: the events it works off
   RowAssembler rows_;
   pattern::PlanFollower plans_;
   pattern::PatternSample plan_sample_;
   RecordRow row_;
-  TruthPart truth_;
-  SensorPart sensors_;
-  ModificationPart modification_;
-  StabilizerPart stabilizer_;
-  StabilizerRecord stabilizer_record_;
   uint64_t last_tick_ = 0;
+  std::atomic<int64_t> truth_samples_{0};  // truth samples received (drain())
   std::atomic<int64_t>& rows_written_;
+  std::atomic<int64_t>& rows_flushed_;
+  std::atomic<int64_t>& ticks_missing_;
+  std::atomic<int64_t>& flush_max_us_;
   std::atomic<int64_t>& truth_duplicates_;
   std::atomic<int64_t>& rows_without_own_sensors_;
   std::atomic<int64_t>& plans_refused_;
   std::atomic<int64_t>& stabilizer_outputs_;
+  std::atomic<int64_t>& queue_max_;  // deepest queue seen [events]
+  std::atomic<int64_t>& queue_full_waits_;
   // Declared last: destroyed first, so no callback runs on a half-destroyed node.
   std::atomic<bool> truth_seen_{false};  // a truth sample arrived (READY)
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType>> plan_in_;

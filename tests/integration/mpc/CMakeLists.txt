@@ -5,3 +5,16 @@
 add_test(NAME mpc.prediction_validation
          COMMAND lola_closed_loop --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/identify_model.yaml --validate)
 set_tests_properties(mpc.prediction_validation PROPERTIES LABELS integration TIMEOUT 180)
+
+# The paper's Fig. 4 through `deploy/compose run` (push_in_place.yaml on the whole bus graph,
+# lockstep): off falls, mpc recovers from the same pushes. Domains 97-98. RUN_SERIAL: eight processes at 1 kHz per run.
+add_executable(fig4_test fig4_test.cpp)
+target_link_libraries(fig4_test PRIVATE lola_test_support GTest::gtest GTest::gtest_main)
+target_compile_definitions(fig4_test PRIVATE
+  LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LOLA_BIN_DIR="$<TARGET_FILE_DIR:lola_sim>")
+add_dependencies(fig4_test lola_sim lola_hal lola_planner lola_local_stabilizer_ik lola_record
+                 lola_scenario lola_observer lola_mpc_stabilizer)
+lola_target_warnings(fig4_test)
+gtest_discover_tests(fig4_test PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
+                     ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")

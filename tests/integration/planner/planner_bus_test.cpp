@@ -1,7 +1,9 @@
 // lola_planner seen from the bus: the test plays the device (ticks on rt/lola/device/state),
 // the user (user/command) and the local stabilizer (control/modification), and follows the
 // plans on rt/lola/plan with lola_pattern, as every consumer does; a restarted planner's plan
-// is compared with the core library fed the same inputs. Domain ids 200-209.
+// is compared with the core library fed the same inputs. Domains 5, 6 and 9.
+#include <cmath>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -113,14 +115,20 @@ struct Bus {
 
 constexpr const char* kConfig = LOLA_SOURCE_DIR "/config/planner.yaml";
 
-// UDP only: a planner is SIGKILLed and restarted here, and Fast DDS 2.9's shared-memory
-// transport can lose a restarted process's data for good when it takes over the dead one's
-// port (eProsima/Fast-DDS#4728, fixed after 2.9): the restarted planner then never sees a tick.
-lola::test::Process start_planner(int domain) {
+// UDP by default, each start with its own participant id (as the launcher starts them): a
+// planner is SIGKILLed and restarted here, and Fast DDS 2.9's shared-memory transport can
+// lose a restarted process's data for good when it takes over the dead one's port
+// (eProsima/Fast-DDS#4728). LOLA_TEST_PLANNER_TRANSPORT=shm runs it on shared memory (own
+// ids should avoid the bug; one fresh-clone run on SHM failed this test's plan comparison,
+// cause not found, so the default stays UDP).
+lola::test::Process start_planner(int domain, int participant_id) {
+  const char* transport = std::getenv("LOLA_TEST_PLANNER_TRANSPORT");
+  std::map<std::string, std::string> env{{"SKIP_DEFAULT_XML_FILE", "1"}};
+  if (participant_id >= 0) env["LOLA_PARTICIPANT_ID"] = std::to_string(participant_id);
   return lola::test::Process({{LOLA_PLANNER, "--domain", std::to_string(domain), "--config",
                                kConfig, "--tick-topic", "rt/lola/device/state", "--transport",
-                               "udp"},
-                              {{"SKIP_DEFAULT_XML_FILE", "1"}}});
+                               transport ? transport : "udp"},
+                              env});
 }
 
 void wait_ready(const lola::test::Process& p) {
@@ -131,7 +139,7 @@ void wait_ready(const lola::test::Process& p) {
 
 TEST(PlannerBus, StandsWithoutACommandAndAnswersEachCommandOnce) {
   Bus bus(5);
-  auto planner = start_planner(5);
+  auto planner = start_planner(5, 10);
   wait_ready(planner);
   const auto standing = bus.plan(1, 5000ms);
   ASSERT_TRUE(standing) << planner.transcript();
@@ -164,12 +172,64 @@ TEST(PlannerBus, StandsWithoutACommandAndAnswersEachCommandOnce) {
   EXPECT_TRUE(status->success()) << planner.transcript();
 }
 
+// What a lockstep consumer waits for (WalkingPlan.touchdowns_answered, next_replan_tick):
+// every touchdown is answered on `plan`, also one the planner ignores (by the current
+// revision again), and the next extension comes from the announced tick on.
+TEST(PlannerBus, AnswersEveryTouchdownAndPublishesTheAnnouncedExtension) {
+  Bus bus(9);
+  auto planner = start_planner(9, 12);
+  wait_ready(planner);
+  ASSERT_TRUE(bus.plan(1, 5000ms)) << planner.transcript();
+  bus.send(1, lola_msgs::msg::UserCommand_Constants::STEP_IN_PLACE);
+  const auto stepping = bus.plan(2, 5000ms);
+  ASSERT_TRUE(stepping) << planner.transcript();
+  EXPECT_EQ(stepping->touchdowns_answered(), 0u);
+  ASSERT_GT(stepping->next_replan_tick(), stepping->tick()) << "no extension announced";
+
+  // A touchdown the planner must ignore (no finite pose): answered all the same.
+  lola_msgs::msg::ExecutedModification m{};
+  m.tick(bus.tick.load());
+  m.plan_revision(stepping->revision());
+  m.touchdown_count(1);
+  m.touchdown_tick(bus.tick.load());
+  m.touchdown_position()[0] = std::nan("");
+  bus.modification.publish(m);
+  std::optional<Plan> answer;
+  const auto deadline = Clock::now() + 5000ms;
+  while (!answer && Clock::now() < deadline) {
+    bus.plans.wait(20ms);
+    bus.plans.take_each([&](const Plan& p) {
+      if (p.touchdowns_answered() >= 1) answer = p;
+    });
+  }
+  ASSERT_TRUE(answer) << "the ignored touchdown was not answered\n" << planner.transcript();
+  EXPECT_EQ(answer->touchdowns_answered(), 1u);
+  EXPECT_GE(answer->revision(), stepping->revision());
+  int64_t ignored = -1;  // health comes periodically: the first samples may predate it
+  for (const auto until = Clock::now() + 5000ms; ignored < 1 && Clock::now() < until;)
+    ignored = bus.planner_counter("touchdowns_ignored", 1000ms);
+  EXPECT_EQ(ignored, 1);
+
+  // The extension: the next revision is published once the ticks reach next_replan_tick
+  // (not before), and starts replan_lead_s (250 ticks) after it.
+  const uint64_t announced = answer->next_replan_tick();
+  ASSERT_NE(announced, 0u);
+  const auto extension = bus.plan(answer->revision() + 1, 10000ms);
+  ASSERT_TRUE(extension) << planner.transcript();
+  EXPECT_GE(extension->tick(), announced);
+  EXPECT_EQ(extension->start_tick(), announced + 250);
+  EXPECT_GT(extension->next_replan_tick(), announced);
+  EXPECT_EQ(extension->touchdowns_answered(), 1u);
+  planner.send_signal(SIGINT);
+  ASSERT_TRUE(planner.wait(10000ms));
+}
+
 TEST(PlannerBus, ARestartedPlannerRebuildsThePlanItsConsumersFollow) {
   Bus bus(6);
   std::optional<Plan> before;
   uint64_t walk_tick = 0;
   {
-    auto planner = start_planner(6);
+    auto planner = start_planner(6, 10);
     wait_ready(planner);
     ASSERT_TRUE(bus.plan(1, 5000ms));
     walk_tick = bus.tick.load();
@@ -188,7 +248,7 @@ TEST(PlannerBus, ARestartedPlannerRebuildsThePlanItsConsumersFollow) {
     planner.send_signal(SIGKILL);
     planner.wait(5000ms);
   }
-  auto restarted = start_planner(6);
+  auto restarted = start_planner(6, 11);
   wait_ready(restarted);
   const auto rebuilt = bus.plan(before->revision() + 1, 5000ms);
   ASSERT_TRUE(rebuilt) << restarted.transcript();
@@ -228,6 +288,9 @@ TEST(PlannerBus, ARestartedPlannerRebuildsThePlanItsConsumersFollow) {
   lola::pattern::to_message(expected.pattern(), expected_message);
   expected_message.tick(rebuilt->tick());
   expected_message.stamp_ns(rebuilt->stamp_ns());
+  expected_message.touchdowns_answered(0);  // the modification had no touchdown
+  ASSERT_TRUE(expected.next_extension());
+  expected_message.next_replan_tick(static_cast<uint64_t>(*expected.next_extension() - 250));
   EXPECT_TRUE(expected_message == *rebuilt);
   EXPECT_GT(rebuilt->revision(), before->revision());  // consumers take it as new
   EXPECT_GE(shared, 1);

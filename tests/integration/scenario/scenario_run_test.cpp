@@ -61,7 +61,10 @@ TEST(ScenarioRun, TheSameScenarioTwiceGivesIdenticalMetricsAndLogs) {
     log[i] = lola::test::read_file(dir + "/log.csv").value_or("missing");
   }
   EXPECT_EQ(metrics[0], metrics[1]);
-  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ";
+  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ, "
+                                << lola::test::first_difference(log[0], log[1]) << "\nkept in "
+                                << out.path();
+  if (log[0] != log[1] || metrics[0] != metrics[1]) out.keep();
   EXPECT_NE(metrics[0].find("\"ticks\": 2000"), std::string::npos) << metrics[0];
 }
 

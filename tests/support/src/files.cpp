@@ -24,9 +24,21 @@ TempDir::TempDir(const std::string& prefix) {
 }
 
 TempDir::~TempDir() {
-  if (keep_) return;
+  const char* keep_all = std::getenv("LOLA_TEST_KEEP");  // =1: keep every test's files
+  if (keep_ || (keep_all != nullptr && std::string(keep_all) == "1")) return;
   std::error_code ignored;  // a destructor must not throw; a leftover in /tmp is harmless
   std::filesystem::remove_all(path_, ignored);
+}
+
+std::vector<std::string> split_fields(const std::string& line, char separator) {
+  std::vector<std::string> fields(1);
+  for (const char c : line) {
+    if (c == separator)
+      fields.emplace_back();
+    else
+      fields.back().push_back(c);
+  }
+  return fields;
 }
 
 std::optional<std::string> read_file(const std::string& path) {

@@ -238,4 +238,39 @@ TEST_F(CommandGateTest, ExtrapolatesThenHoldsThenDamps) {
   EXPECT_EQ(gate_.mode(), GateMode::kForwarding);
 }
 
+TEST_F(CommandGateTest, ARejectedDeviceSampleIsAnsweredOnceByTheGate) {
+  auto moving = command_for(101);
+  moving.velocity[5] = 0.5;
+  ASSERT_TRUE(gate_.accept(moving, 101, out_).ok());
+  // Sample 101 is rejected: the controller never sees it, so the gate answers it, with the
+  // command for 102 extrapolated one tick from the controller's command for 101.
+  ASSERT_TRUE(gate_.on_rejected_device_tick(101, out_));
+  EXPECT_EQ(out_.tick, 102u);
+  EXPECT_EQ(out_.state_tick, 101u);
+  EXPECT_EQ(gate_.mode(), GateMode::kExtrapolating);
+  EXPECT_NEAR(out_.position[5], moving.position[5] + 0.5 * 0.001, 1e-12);
+  EXPECT_EQ(gate_.misses(), 1u);
+  // Sample 102 is good: the command for 102 went out (the gate's), not a second miss; the
+  // controller answers 102 with the command for 103.
+  EXPECT_FALSE(gate_.on_device_tick(102, out_));
+  EXPECT_EQ(gate_.misses(), 1u);
+  EXPECT_TRUE(gate_.accept(command_for(103), 103, out_).ok());
+  EXPECT_EQ(gate_.mode(), GateMode::kForwarding);
+  // Rejected samples in a row: extrapolated, then held, as any misses.
+  for (uint64_t k = 103; k <= 108; ++k) ASSERT_TRUE(gate_.on_rejected_device_tick(k, out_));
+  EXPECT_EQ(out_.tick, 109u);
+  EXPECT_EQ(gate_.mode(), GateMode::kHolding);
+  EXPECT_EQ(out_.mode, static_cast<uint8_t>(lola::device::DriveCommandMode::kHold));
+}
+
+TEST_F(CommandGateTest, ARejectedFirstSampleGetsNoAnswerAndLaterOnesTheIdleHold) {
+  EXPECT_FALSE(gate_.on_rejected_device_tick(5, out_)) << "no posture known: nothing to hold";
+  const Eigen::VectorXd found = robot().description.nominal_posture();
+  gate_.set_idle_position(found);
+  ASSERT_TRUE(gate_.on_rejected_device_tick(6, out_));
+  EXPECT_EQ(out_.tick, 7u);
+  EXPECT_EQ(out_.mode, static_cast<uint8_t>(lola::device::DriveCommandMode::kHold));
+  EXPECT_EQ(out_.position, found);
+}
+
 }  // namespace

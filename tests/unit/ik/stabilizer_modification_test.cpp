@@ -279,6 +279,84 @@ TEST(StabilizerModification, ALandedFootStaysPutWhenTheReanchoredPlanMovesIt) {
   EXPECT_EQ(run.mod.counters().stale_fades, 1u);
 }
 
+TEST(StabilizerModification, ARevisionThatAbsorbsTheComOffsetKeepsTheExecutedComContinuous) {
+  // The planner's answer to a touchdown starts its CoM with the executed modification a
+  // (and its rate): at that revision's start tick Delta x_b loses a / r, the executed CoM
+  // w_id + Delta x_com does not move, and u goes on integrating from there.
+  Drive run;
+  const Eigen::Vector2d u(0.2, -0.1);
+  const uint64_t first = tick_at(0.1), last = tick_at(1.4), switch_tick = tick_at(0.9);
+  Eigen::Vector2d absorbed = Eigen::Vector2d::Zero(), absorbed_rate = Eigen::Vector2d::Zero();
+  Eigen::Vector2d before = Eigen::Vector2d::Zero(), exec_prev = Eigen::Vector2d::Zero();
+  Eigen::Vector2d vel_prev = Eigen::Vector2d::Zero();
+  double max_excess = 0.0;
+  for (uint64_t k = tick_at(0.0); k <= last; ++k) {
+    offer_stream(run, k, first, last, [&](uint64_t at) { return command(at, u); });
+    if (k == switch_tick) {
+      // Revision 2: the same motion, its CoM moved by what is executed now, from this tick.
+      absorbed = run.mod.com_offset() + kTick * run.mod.com_velocity_offset();
+      absorbed_rate = run.mod.com_velocity_offset();
+      pattern::WalkingPattern next = testing::stepping_plan(2);
+      const double t_s = static_cast<double>(switch_tick - next.start_tick) * kTick;
+      std::array<std::vector<pattern::Segment>, pattern::kChannelCount> ch;
+      for (pattern::Segment s : next.segments()) {
+        s.t_begin_s -= t_s;
+        ch[pattern::channel_index(s.channel)].push_back(s);
+      }
+      for (const int axis : {0, 1}) {  // the test plan's CoM stays at 0: a line from here on
+        pattern::Segment line;
+        line.t_begin_s = -1.0 - t_s;
+        line.duration_s = 10.0;
+        line.coefficients[0] = absorbed[axis] + absorbed_rate[axis] * (-1.0 - t_s);
+        line.coefficients[1] = absorbed_rate[axis];
+        ch[pattern::channel_index(axis == 0 ? pattern::Channel::kComX : pattern::Channel::kComY)] = {line};
+      }
+      next.set_segments(ch);
+      for (pattern::Footstep& f : next.footsteps) {
+        f.t_liftoff_s -= t_s;
+        f.t_touchdown_s -= t_s;
+      }
+      next.start_tick = switch_tick;
+      next.absorbed_com_offset = absorbed;
+      next.absorbed_com_velocity_offset = absorbed_rate;
+      before = run.mod.body_offset() + kTick * run.mod.body_velocity_offset();
+      run.plan = next;
+    }
+    run.step(k);
+    const Eigen::Vector2d exec = run.targets.com_position.head<2>();
+    const Eigen::Vector2d vel = run.targets.com_velocity.head<2>();
+    if (k > tick_at(0.0)) {  // moved beyond what the velocities explain: a jump shows as mm
+      const double allowed = kTick * std::max(vel_prev.norm(), vel.norm());
+      max_excess = std::max(max_excess, (exec - exec_prev).norm() - allowed);
+    }
+    exec_prev = exec;
+    vel_prev = vel;
+    if (k == switch_tick) {
+      EXPECT_EQ(run.mod.fade(), 1.0);
+      EXPECT_LE((run.mod.body_offset() - (before - absorbed / kRatio)).norm(), 1e-6);
+      EXPECT_EQ(run.mod.counters().com_offsets_absorbed, 1u);
+    }
+  }
+  EXPECT_GT(absorbed.norm(), 0.02);  // a sizeable offset was taken over
+  EXPECT_LE(max_excess, 1e-6);
+  EXPECT_EQ(run.mod.counters().com_offsets_absorbed, 1u);
+}
+
+TEST(StabilizerModification, ARevisionFirstSeenLateAbsorbsNothing) {
+  // A plan that started long before this process saw it (a restart) took over nothing here.
+  Drive run;
+  const uint64_t first = tick_at(0.1), last = tick_at(0.6);
+  for (uint64_t k = tick_at(0.0); k <= last; ++k) {
+    offer_stream(run, k, first, last, [&](uint64_t at) { return command(at, Eigen::Vector2d(0.2, 0.0)); });
+    if (k == tick_at(0.5)) {
+      run.plan = testing::stepping_plan(2);
+      run.plan.absorbed_com_offset = {0.01, 0.0};
+    }
+    run.step(k);
+  }
+  EXPECT_EQ(run.mod.counters().com_offsets_absorbed, 0u);
+}
+
 TEST(StabilizerModification, FadesInAndOutWithoutAJumpAndDetectsStaleness) {
   StabilizerModificationConfig config;
   Drive run(config);

@@ -112,18 +112,21 @@ TEST(ObserverNode, OneEstimatePerSensorSampleOnTheBus) {
     s.total_normal_force(weight);
     return s;
   };
-  // READY once the first estimate went out: repeat tick 1 until it did (the first sample
-  // may leave before this writer knows the observer's reader).
+  // READY once the filter has stepped with the plan: repeat tick 1 until it is printed.
+  // The first sample may leave before this writer knows the observer's reader, or reach the
+  // observer before the plan does (it is then answered without a plan, and again with the
+  // plan when tick 1 is repeated, as the scenario player repeats it).
   lola_msgs::msg::InclinationEstimate e{};
-  bool answered = false;
-  for (int attempt = 0; attempt < 100 && !answered; ++attempt) {
+  bool ready = false;
+  for (int attempt = 0; attempt < 100 && !ready; ++attempt) {
     sensors.publish(sample(1, 0.004));
-    answered = estimates.wait_for_tick(1, 100ms, e) == WaitResult::kSample;
+    ready = observer
+                .wait_for_line(
+                    Stream::out, [](const std::string& l) { return l == "READY"; }, 100ms)
+                .has_value();
   }
-  ASSERT_TRUE(answered) << observer.transcript();
-  EXPECT_TRUE(observer.wait_for_line(
-      Stream::out, [](const std::string& l) { return l == "READY"; }, 10s))
-      << observer.transcript();
+  ASSERT_TRUE(ready) << observer.transcript();
+  ASSERT_EQ(estimates.wait_for_tick(1, 5s, e), WaitResult::kSample) << observer.transcript();
 
   // 200 ticks: one estimate each, valid after settle_s (50 ms), phi along the heading.
   uint64_t received = 0, valid = 0;

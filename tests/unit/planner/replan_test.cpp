@@ -121,6 +121,51 @@ TEST(Replan, ReanchorsTheFollowingStepsAtAModifiedTouchdown) {
   EXPECT_GT(margin, 0.0);
 }
 
+TEST(Replan, AReanchoredPlanTakesOverTheExecutedComOffset) {
+  // A touchdown 4 cm forward while the stabilizer has the CoM 3 cm forward (and moving): the
+  // re-anchored plan starts its CoM there (extrapolated to its start tick) and says how much
+  // it took over, so local_stabilizer_ik can remove it from its own modification.
+  PlanRunner reference, r;
+  for (PlanRunner* p : {&reference, &r})
+    p->at(100, test::walk(0.3));
+  reference.run_until(9000);
+  const auto planned = reference.footsteps();
+  const uint32_t k = 4;
+  Touchdown td;
+  td.step_index = k;
+  td.side = planned.at(k).side;
+  td.pose = {planned.at(k).position.x() + 0.04, planned.at(k).position.y(), planned.at(k).yaw};
+  td.com_offset = {0.03, -0.01};
+  td.com_velocity_offset = {0.05, 0.02};
+  td.com_offset_tick = 4990;
+  r.touchdown_at(5000, td);
+  r.run_until(9000);
+  const pattern::WalkingPattern* reanchored = nullptr;
+  for (const auto& p : r.plans())
+    if (p.start_tick == 5000 + test::kLead) reanchored = &p;
+  ASSERT_NE(reanchored, nullptr);
+  const double ahead = (5000 + test::kLead - 4990) * pattern::kTickPeriodS;
+  const Eigen::Vector2d absorbed = td.com_offset + ahead * td.com_velocity_offset;
+  EXPECT_NEAR((reanchored->absorbed_com_offset - absorbed).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((reanchored->absorbed_com_velocity_offset - td.com_velocity_offset).norm(), 0.0, 1e-12);
+  for (const auto& p : reference.plans())
+    EXPECT_EQ(p.absorbed_com_offset, Eigen::Vector2d::Zero());  // nothing to take over
+  // At its start tick the followed CoM jumps by exactly that (position and velocity).
+  const auto& at = r.timeline()[5000 + test::kLead];
+  ASSERT_TRUE(at.switched);
+  ASSERT_TRUE(at.previous.has_value());
+  EXPECT_NEAR((at.sample.com_position.head<2>() - at.previous->com_position.head<2>() - absorbed).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((at.sample.com_velocity.head<2>() - at.previous->com_velocity.head<2>() - td.com_velocity_offset).norm(),
+              0.0, 1e-9);
+  // One step later the CoM is over the moved feet: the new plan's CoM is the old one moved
+  // by about the foot's 4 cm, not 4 cm plus the 3 cm offset.
+  const Tick later = 6600;
+  const double shift = r.timeline()[later].sample.com_position.x() - reference.timeline()[later].sample.com_position.x();
+  std::printf("[figures] absorbed (%.4f, %.4f) m; CoM %.3f s later %.4f m ahead of the reference\n", absorbed.x(),
+              absorbed.y(), (later - 5000 - test::kLead) * 1e-3, shift);
+  EXPECT_NEAR(shift, 0.04, 0.01);
+}
+
 TEST(Replan, ReanchoringATurnedTouchdownTurnsTheFollowingSteps) {
   PlanRunner r;
   r.at(100, test::walk(0.3));

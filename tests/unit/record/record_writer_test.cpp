@@ -1,28 +1,27 @@
 // RecordWriter: the header once, the documented column order, one row from known samples,
-// numbers that read back exactly, byte-identical output for identical input.
+// numbers that read back exactly, byte-identical output for identical input; the flush policy
+// (whole rows only, every max_rows rows or max_age, the header at once) and the tick
+// accounting (ticks missing between rows, restarts).
 #include "lola/record/record_writer.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "lola/test/files.hpp"
+
 namespace {
 
 using lola::record::RecordRow;
 using lola::record::RecordWriter;
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ','))
-    fields.push_back(field);
-  return fields;
-}
+using lola::test::split_fields;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -108,9 +107,9 @@ TEST(RecordWriter, WritesTheHeaderOnceInTheDocumentedOrder) {
       "step_offset_y", "foot_rotation_x", "foot_rotation_y", "foot_height"};
   // clang-format on
   EXPECT_EQ(RecordWriter::column_names(), expected);
-  EXPECT_EQ(split(lines[0]), expected);
+  EXPECT_EQ(split_fields(lines[0]), expected);
   for (std::size_t i = 1; i < lines.size(); ++i)
-    EXPECT_EQ(split(lines[i]).size(), expected.size()) << "line " << i;
+    EXPECT_EQ(split_fields(lines[i]).size(), expected.size()) << "line " << i;
 }
 
 TEST(RecordWriter, HeaderOnlyWhenNothingIsWritten) {
@@ -125,10 +124,11 @@ TEST(RecordWriter, WritesARowFromKnownSamples) {
   RecordWriter writer(out);
   writer.write(known_row());
   EXPECT_EQ(writer.rows_written(), 1u);
+  writer.flush();
   const auto lines = lines_of(out.str());
   ASSERT_EQ(lines.size(), 2u);
-  const auto names = split(lines[0]);
-  const auto values = split(lines[1]);
+  const auto names = split_fields(lines[0]);
+  const auto values = split_fields(lines[1]);
   ASSERT_EQ(values.size(), names.size());
   auto value = [&](const std::string& name) {
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -179,7 +179,8 @@ TEST(RecordWriter, AbsentInputsAreMinusOneTicksAndZeros) {
   std::ostringstream out;
   RecordWriter writer(out);
   writer.write(RecordRow{});
-  const auto values = split(lines_of(out.str())[1]);
+  writer.flush();
+  const auto values = split_fields(lines_of(out.str())[1]);
   const auto names = RecordWriter::column_names();
   for (std::size_t i = 0; i < names.size(); ++i) {
     const bool source_tick = names[i] == "sensors_tick" || names[i] == "plan_revision" ||
@@ -198,13 +199,14 @@ TEST(RecordWriter, NumbersReadBackExactly) {
     row.truth.com_position[0] = v;
     writer.write(row);
   }
+  writer.flush();
   const auto lines = lines_of(out.str());
-  const auto names = split(lines[0]);
+  const auto names = split_fields(lines[0]);
   std::size_t column = 0;
   while (names[column] != "com_true_x")
     ++column;
   for (std::size_t i = 0; i < std::size(values); ++i)
-    EXPECT_EQ(std::stod(split(lines[i + 1])[column]), values[i]) << "row " << i;
+    EXPECT_EQ(std::stod(split_fields(lines[i + 1])[column]), values[i]) << "row " << i;
 }
 
 TEST(RecordWriter, NotFiniteNumbersAreWrittenAsWords) {
@@ -215,6 +217,7 @@ TEST(RecordWriter, NotFiniteNumbersAreWrittenAsWords) {
   std::ostringstream out;
   RecordWriter writer(out);
   writer.write(row);
+  writer.flush();
   const std::string text = out.str();
   EXPECT_NE(text.find(",inf,-inf,nan,"), std::string::npos) << text;
 }
@@ -231,6 +234,7 @@ TEST(RecordWriter, IdenticalInputGivesByteIdenticalOutput) {
       row.sensors.inclination[1] = 1e-5 * k / 3.0;
       writer.write(row);
     }
+    writer.flush();
     return out.str();
   };
   const std::string first = run();
@@ -238,6 +242,120 @@ TEST(RecordWriter, IdenticalInputGivesByteIdenticalOutput) {
   EXPECT_EQ(first.size(), second.size());
   EXPECT_TRUE(first == second);
   EXPECT_EQ(lines_of(first).size(), 501u);
+}
+
+// The stream sees only whole rows: nothing until max_rows rows are buffered, then exactly
+// those rows, each line complete; the rest at flush().
+TEST(RecordWriter, FlushesWholeRowsEveryMaxRows) {
+  std::ostringstream out;
+  lola::record::FlushPolicy policy;
+  policy.max_rows = 10;
+  policy.max_age = std::chrono::hours(1);
+  RecordWriter writer(out, policy);
+  const std::string header_line = RecordWriter::header() + "\n";
+  EXPECT_EQ(out.str(), header_line) << "the header is flushed at once";
+  const auto t0 = RecordWriter::Clock::time_point{} + std::chrono::seconds(100);
+  RecordRow row = known_row();
+  for (uint64_t k = 0; k < 25; ++k) {
+    row.truth.tick = k;
+    writer.write(row, t0);
+    const std::size_t expected_flushed = (k + 1) / 10 * 10;
+    EXPECT_EQ(writer.rows_flushed(), expected_flushed) << "after row " << k;
+    const std::string text = out.str();
+    ASSERT_EQ(text.back(), '\n') << "a partial line reached the stream after row " << k;
+    EXPECT_EQ(lines_of(text).size(), 1 + expected_flushed) << "after row " << k;
+  }
+  EXPECT_EQ(writer.flushes(), 2u);
+  EXPECT_EQ(writer.rows_buffered(), 5u);
+  writer.flush();
+  const auto lines = lines_of(out.str());
+  ASSERT_EQ(lines.size(), 26u);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto fields = split_fields(lines[i]);
+    ASSERT_EQ(fields.size(), RecordWriter::column_names().size());
+    EXPECT_EQ(fields[0], std::to_string(i - 1));
+  }
+  EXPECT_EQ(writer.rows_flushed(), 25u);
+  EXPECT_EQ(writer.flushes(), 3u);
+  writer.flush();  // nothing buffered: no write, no flush counted
+  EXPECT_EQ(writer.flushes(), 3u);
+}
+
+// Slow rows (lockstep slower than real time, or the end of a run): a row is never held longer
+// than max_age, by the next write() or by flush_if_due() when no row comes.
+TEST(RecordWriter, FlushesOnceTheOldestRowIsMaxAgeOld) {
+  using std::chrono::milliseconds;
+  std::ostringstream out;
+  lola::record::FlushPolicy policy;  // the defaults: 1000 rows, 1 s
+  EXPECT_EQ(policy.max_rows, 1000u);
+  EXPECT_EQ(policy.max_age, std::chrono::seconds(1));
+  RecordWriter writer(out, policy);
+  const auto t0 = RecordWriter::Clock::time_point{} + std::chrono::seconds(100);
+  RecordRow row;
+  row.truth.tick = 1;
+  writer.write(row, t0);
+  row.truth.tick = 2;
+  writer.write(row, t0 + milliseconds(600));
+  EXPECT_EQ(writer.rows_flushed(), 0u);
+  EXPECT_FALSE(writer.flush_if_due(t0 + milliseconds(999)));
+  EXPECT_EQ(writer.rows_flushed(), 0u);
+  EXPECT_TRUE(writer.flush_if_due(t0 + milliseconds(1000)));
+  EXPECT_EQ(writer.rows_flushed(), 2u);
+  EXPECT_EQ(lines_of(out.str()).size(), 3u);
+  EXPECT_FALSE(writer.flush_if_due(t0 + milliseconds(5000))) << "nothing buffered";
+  // The age counts from the oldest buffered row: the write that finds it 1 s old flushes.
+  row.truth.tick = 3;
+  writer.write(row, t0 + milliseconds(6000));
+  row.truth.tick = 4;
+  writer.write(row, t0 + milliseconds(6999));
+  EXPECT_EQ(writer.rows_flushed(), 2u);
+  row.truth.tick = 5;
+  writer.write(row, t0 + milliseconds(7000));
+  EXPECT_EQ(writer.rows_flushed(), 5u);
+  EXPECT_EQ(lines_of(out.str()).size(), 6u);
+}
+
+// At 1 kHz with the defaults the file is at most 1000 rows behind the rows written.
+TEST(RecordWriter, AtOneKilohertzAtMostOneSecondIsBuffered) {
+  std::ostringstream out;
+  RecordWriter writer(out);
+  const auto t0 = RecordWriter::Clock::time_point{} + std::chrono::seconds(100);
+  RecordRow row;
+  std::size_t max_buffered = 0;
+  for (uint64_t k = 0; k < 5500; ++k) {
+    row.truth.tick = k;
+    writer.write(row, t0 + std::chrono::microseconds(1000 * k));
+    max_buffered = std::max(max_buffered, writer.rows_buffered());
+  }
+  EXPECT_LT(max_buffered, 1000u);
+  EXPECT_EQ(writer.rows_flushed(), 5000u);
+  EXPECT_EQ(writer.flushes(), 5u);
+}
+
+TEST(RecordWriter, DestructionFlushes) {
+  std::ostringstream out;
+  {
+    RecordWriter writer(out);
+    writer.write(RecordRow{});
+    EXPECT_EQ(lines_of(out.str()).size(), 1u);
+  }
+  EXPECT_EQ(lines_of(out.str()).size(), 2u);
+}
+
+TEST(RecordWriter, CountsTicksMissingBetweenRowsAndRestarts) {
+  std::ostringstream out;
+  RecordWriter writer(out);
+  RecordRow row;
+  EXPECT_EQ(writer.ticks_missing(), 0);
+  for (uint64_t tick : {5u, 6u, 7u, 10u, 11u, 15u, 3u, 4u, 6u}) {
+    row.truth.tick = tick;
+    writer.write(row);
+  }
+  EXPECT_EQ(writer.first_tick(), 5u);
+  EXPECT_EQ(writer.last_tick(), 6u);
+  EXPECT_EQ(writer.ticks_missing(), 2 + 3 + 1);  // 8, 9; 12-14; after the reset 5
+  EXPECT_EQ(writer.tick_restarts(), 1);
+  EXPECT_EQ(writer.rows_written(), 9u);
 }
 
 }  // namespace

@@ -10,25 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "lola/test/files.hpp"
+
 namespace {
 
 using lola::record::StabilizerRecord;
 using lola::record::StabilizerWriter;
 
-std::vector<std::string> split(const std::string& line, char separator) {
-  std::vector<std::string> fields;
-  std::string field;
-  for (char c : line) {
-    if (c == separator) {
-      fields.push_back(field);
-      field.clear();
-    } else {
-      field.push_back(c);
-    }
-  }
-  fields.push_back(field);
-  return fields;
-}
+using lola::test::split_fields;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -74,9 +63,9 @@ TEST(StabilizerWriter, WritesTheHeaderOnceInTheDocumentedOrder) {
       "u_step_s",      "u_x",          "u_y"};
   EXPECT_EQ(StabilizerWriter::column_names(), expected);
   EXPECT_EQ(lines[0], StabilizerWriter::header());
-  EXPECT_EQ(split(lines[0], ','), expected);
+  EXPECT_EQ(split_fields(lines[0], ','), expected);
   for (std::size_t i = 1; i < lines.size(); ++i)
-    EXPECT_EQ(split(lines[i], ',').size(), expected.size()) << "line " << i;
+    EXPECT_EQ(split_fields(lines[i], ',').size(), expected.size()) << "line " << i;
 }
 
 TEST(StabilizerWriter, HeaderOnlyWhenNothingIsWritten) {
@@ -116,10 +105,10 @@ TEST(StabilizerWriter, GridValuesReadBackExactly) {
   std::ostringstream out;
   StabilizerWriter writer(out);
   writer.write(r);
-  const auto fields = split(lines_of(out.str())[1], ',');
+  const auto fields = split_fields(lines_of(out.str())[1], ',');
   ASSERT_EQ(fields.size(), 18u);
-  const auto ux = split(fields[16], ';');
-  const auto uy = split(fields[17], ';');
+  const auto ux = split_fields(fields[16], ';');
+  const auto uy = split_fields(fields[17], ';');
   ASSERT_EQ(ux.size(), 512u);
   ASSERT_EQ(uy.size(), 512u);
   for (std::size_t i = 0; i < 512; ++i) {

@@ -309,10 +309,8 @@ TEST(ScenarioMetrics, JsonHasEveryKey) {
   metrics.add(sample(1, 0.5, 0.5, Eigen::Vector3d(0, 0, 0.9), 0.0));
   metrics.add(sample(2, 0.5, 0.5, Eigen::Vector3d(0.1, 0, 0.9), 45.0));
   TimingMetrics timing;
-  timing.loop_latency_p50_us = 120.0;
-  timing.loop_latency_p99_us = 480.0;
-  timing.loop_latency_max_us = 900.0;
-  timing.loop_latency_samples = 1234;
+  timing.loop_latency_us = {120.0, 480.0, 900.0, 1234};
+  timing.mpc_solve_ms = {0.3, 0.6, 0.9, 700};
   timing.real_time_factor = 0.97;
   const std::string json = metrics.to_json(timing, 3);
 
@@ -341,6 +339,8 @@ TEST(ScenarioMetrics, JsonHasEveryKey) {
   EXPECT_NEAR(number_of(json, "max", "timing"), 900.0, 1e-9);
   EXPECT_EQ(number_of(json, "samples", "timing"), 1234.0);
   EXPECT_NEAR(number_of(json, "real_time_factor", "timing"), 0.97, 1e-9);
+  EXPECT_NEAR(number_of(json, "p99", "mpc_solve_ms"), 0.6, 1e-9);
+  EXPECT_EQ(number_of(json, "samples", "mpc_cycle_us"), 0.0);  // none given
   // Balanced braces and brackets, one object.
   int braces = 0, brackets = 0;
   for (char c : json) {

@@ -405,6 +405,9 @@ int run(const Files& files) {
       t.step_index = td.step_index;
       t.side = td.side == 0 ? pattern::Foot::kLeft : pattern::Foot::kRight;
       t.pose = {td.position.x(), td.position.y(), td.yaw};
+      t.com_offset = modification.com_offset();
+      t.com_velocity_offset = modification.com_velocity_offset();
+      t.com_offset_tick = static_cast<planner::Tick>(k + 1);
       if (planner.touchdown(t, td.tick + lead).result == planner::PlanOutcome::Result::kNewPlan) {
         ++reanchors;
         publish();

@@ -24,6 +24,8 @@
 #include "lola/bus/periodic.hpp"
 #include "lola_msgs/msg/DeviceStatePubSubTypes.h"
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
+#include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
+#include "lola_msgs/msg/StabilizerOutputPubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
 #include "lola_msgs/msg/PushCommandPubSubTypes.h"
 #include "lola_msgs/msg/SimControlPubSubTypes.h"
@@ -41,38 +43,52 @@ using lola::scenario::ScenarioConfig;
 constexpr double kTickS = 0.001;
 constexpr int kExitCriteriaFailed = 4;
 
-/// device/state tick k -> device/command tick k+1, timed at this process (the loop latency
-/// as a consumer of both topics sees it).
-class LoopLatency {
+/// The time from the arrival of one topic's sample of tick k to another topic's sample of
+/// tick k + `offset`, both as this process receives them: device/state k -> device/command
+/// k+1 (the loop latency, offset 1), estimate k -> stabilizer k (the MPC cycle over the bus,
+/// offset 0). A consumer of both topics sees it as the controllers do, up to its own delivery.
+class ArrivalLatency {
  public:
-  void state(uint64_t tick) {
+  explicit ArrivalLatency(uint64_t offset, std::size_t capacity) : offset_(offset) { samples_.reserve(capacity); }
+  void first(uint64_t tick) {
     std::lock_guard<std::mutex> lock(mutex_);
     arrivals_[tick % arrivals_.size()] = {tick, lola::bus::monotonic_ns()};
   }
-  void command(uint64_t tick) {
+  void second(uint64_t tick) {
     const int64_t now = lola::bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto& a = arrivals_[(tick - 1) % arrivals_.size()];
-    if (tick > 0 && a.first == tick - 1 && samples_.size() < samples_.capacity()) samples_.push_back(now - a.second);
+    if (tick < offset_ || (offset_ > 0 && tick == 0)) return;
+    const auto& a = arrivals_[(tick - offset_) % arrivals_.size()];
+    if (a.first == tick - offset_ && samples_.size() < samples_.capacity()) samples_.push_back(now - a.second);
   }
-  lola::scenario::TimingMetrics summary() {
+  lola::scenario::Percentiles summary_us() {
     std::lock_guard<std::mutex> lock(mutex_);
-    lola::scenario::TimingMetrics t;
-    if (samples_.empty()) return t;
-    std::sort(samples_.begin(), samples_.end());
-    auto at = [&](double p) { return samples_[std::min(samples_.size() - 1, static_cast<std::size_t>(p * samples_.size()))] / 1e3; };
-    t.loop_latency_p50_us = at(0.5);
-    t.loop_latency_p99_us = at(0.99);
-    t.loop_latency_max_us = samples_.back() / 1e3;
-    t.loop_latency_samples = samples_.size();
-    return t;
+    return lola::scenario::percentiles(samples_, 1e-3);
   }
-  LoopLatency() { samples_.reserve(1 << 22); }
 
  private:
+  uint64_t offset_;
   std::mutex mutex_;
   std::array<std::pair<uint64_t, int64_t>, 4096> arrivals_{};
   std::vector<int64_t> samples_;
+};
+
+/// The solve times the mpc_stabilizer reports in its outputs (StabilizerOutput.solve_time_ms).
+class SolveTimes {
+ public:
+  SolveTimes() { samples_.reserve(1 << 16); }
+  void add(double ms) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (std::isfinite(ms) && samples_.size() < samples_.capacity()) samples_.push_back(ms);
+  }
+  lola::scenario::Percentiles summary_ms() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lola::scenario::percentiles(samples_, 1.0);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<double> samples_;
 };
 
 uint8_t gait_mode(const std::string& mode) {
@@ -132,11 +148,18 @@ class ScenarioPlayer {
                   }),
         state_(ctx.participant(), lola::bus::topics::kDeviceState,
                [this](const lola_msgs::msg::DeviceState& m) {
-                 latency_.state(m.tick());
+                 latency_.first(m.tick());
                  commands_missed_.store(m.commands_missed());
                }),
         command_(ctx.participant(), lola::bus::topics::kDeviceCommand,
-                 [this](const lola_msgs::msg::JointCommand& m) { latency_.command(m.tick()); }) {
+                 [this](const lola_msgs::msg::JointCommand& m) { latency_.second(m.tick()); }),
+        estimate_(ctx.participant(), lola::bus::topics::kEstimate,
+                  [this](const lola_msgs::msg::InclinationEstimate& m) { mpc_cycle_.first(m.tick()); }),
+        stabilizer_(ctx.participant(), lola::bus::topics::kStabilizer,
+                    [this](const lola_msgs::msg::StabilizerOutput& m) {
+                      mpc_cycle_.second(m.tick());
+                      solve_times_.add(m.solve_time_ms());
+                    }) {
     ctx.health().watch("truth", truth_.counters());
   }
 
@@ -219,7 +242,10 @@ class ScenarioPlayer {
       }
     }
     const double wall_s = static_cast<double>(lola::bus::monotonic_ns() - wall_start) * 1e-9;
-    lola::scenario::TimingMetrics timing = latency_.summary();
+    lola::scenario::TimingMetrics timing;
+    timing.loop_latency_us = latency_.summary_us();
+    timing.mpc_cycle_us = mpc_cycle_.summary_us();
+    timing.mpc_solve_ms = solve_times_.summary_ms();
     timing.real_time_factor = wall_s > 0 ? metrics_.elapsed_s() / wall_s : 0.0;
     std::ofstream(out_dir_ + "/metrics.json") << metrics_.to_json(timing, commands_missed_.load());
     const std::string why = metrics_.failure();
@@ -328,7 +354,9 @@ class ScenarioPlayer {
   std::string out_dir_;
   const bool sim_paused_;
   lola::scenario::ScenarioMetrics metrics_;
-  LoopLatency latency_;
+  ArrivalLatency latency_{1, 1 << 22};    // device/state k -> device/command k+1
+  ArrivalLatency mpc_cycle_{0, 1 << 16};  // estimate k -> stabilizer k
+  SolveTimes solve_times_;
   std::atomic<uint32_t> commands_missed_{0};
   lola::bus::Writer<lola_msgs::msg::UserCommandPubSubType> user_;
   lola::bus::Writer<lola_msgs::msg::SimControlPubSubType> control_;
@@ -342,6 +370,8 @@ class ScenarioPlayer {
   lola::bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType> plans_in_;
   lola::bus::CallbackReader<lola_msgs::msg::DeviceStatePubSubType> state_;
   lola::bus::CallbackReader<lola_msgs::msg::JointCommandPubSubType> command_;
+  lola::bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType> estimate_;
+  lola::bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType> stabilizer_;
 };
 
 }  // namespace

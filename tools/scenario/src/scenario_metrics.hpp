@@ -3,6 +3,7 @@
 // wall-clock figures are kept apart in TimingMetrics.
 #pragma once
 
+#include <algorithm>
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
@@ -25,9 +26,31 @@ struct TruthSample {
   bool fallen = false;
 };
 
+/// Median, 99th percentile and maximum of a set of samples (all 0 without samples).
+struct Percentiles {
+  double p50 = 0, p99 = 0, max = 0;
+  std::size_t samples = 0;
+};
+/// Of `values` (sorted here) times `scale`.
+template <class T>
+Percentiles percentiles(std::vector<T>& values, double scale) {
+  Percentiles p;
+  if (values.empty()) return p;
+  std::sort(values.begin(), values.end());
+  auto at = [&](double q) {
+    return static_cast<double>(values[std::min(values.size() - 1, static_cast<std::size_t>(q * static_cast<double>(values.size())))]) * scale;
+  };
+  p.p50 = at(0.5);
+  p.p99 = at(0.99);
+  p.max = static_cast<double>(values.back()) * scale;
+  p.samples = values.size();
+  return p;
+}
+
 struct TimingMetrics {
-  double loop_latency_p50_us = 0, loop_latency_p99_us = 0, loop_latency_max_us = 0;
-  std::size_t loop_latency_samples = 0;
+  Percentiles loop_latency_us;  // device/state k -> device/command k+1 [us]
+  Percentiles mpc_cycle_us;     // estimate k -> stabilizer output of tick k [us] (no mpc: 0 samples)
+  Percentiles mpc_solve_ms;     // the mpc_stabilizer's own solve times, both directions [ms]
   double real_time_factor = 0;  // sim time / wall time
 };
 
@@ -123,10 +146,13 @@ class ScenarioMetrics {
     const std::string why = failure();
     j += "  \"success\": " + std::string(why.empty() ? "true" : "false") + ",\n";
     j += "  \"failure\": " + (why.empty() ? std::string("null") : "\"" + why + "\"") + ",\n";
-    j += "  \"timing\": {\"loop_latency_us\": {\"p50\": " + number(timing.loop_latency_p50_us) +
-         ", \"p99\": " + number(timing.loop_latency_p99_us) + ", \"max\": " + number(timing.loop_latency_max_us) +
-         ", \"samples\": " + std::to_string(timing.loop_latency_samples) +
-         "}, \"real_time_factor\": " + number(timing.real_time_factor) + "}\n";
+    auto block = [&](const char* name, const Percentiles& p) {
+      return "\"" + std::string(name) + "\": {\"p50\": " + number(p.p50) + ", \"p99\": " + number(p.p99) +
+             ", \"max\": " + number(p.max) + ", \"samples\": " + std::to_string(p.samples) + "}";
+    };
+    j += "  \"timing\": {" + block("loop_latency_us", timing.loop_latency_us) + ", " +
+         block("mpc_cycle_us", timing.mpc_cycle_us) + ", " + block("mpc_solve_ms", timing.mpc_solve_ms) +
+         ", \"real_time_factor\": " + number(timing.real_time_factor) + "}\n";
     j += "}\n";
     return j;
   }

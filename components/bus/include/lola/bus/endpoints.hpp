@@ -53,7 +53,7 @@ eprosima::fastdds::dds::DataReader* create_reader(
                                                                           listener, mask);
   if (!reader)
     throw BusError("cannot create a reader on " + std::string(topic.name) + " with profile '" +
-                   profile_name + "' (unknown profile, or its QoS is inconsistent)");
+                   profile_name + "' (unknown profile, inconsistent QoS, or DDS Security's access control denies it)");
   return reader;
 }
 
@@ -71,7 +71,7 @@ class Writer {
         dds_topic, profile_name, &listener_, CountingWriterListener::mask());
     if (!writer_)
       throw BusError("cannot create a writer on " + std::string(topic.name) + " with profile '" +
-                     profile_name + "' (unknown profile, or its QoS is inconsistent)");
+                     profile_name + "' (unknown profile, inconsistent QoS, or DDS Security's access control denies it)");
   }
   ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;

@@ -42,6 +42,7 @@ struct CommonOptions {
   std::string
       qos_file;  // --qos FILE, else LOLA_QOS_FILE, else config/qos/lola_qos.xml of the source tree
   std::string participant_profile = "lola.participant";
+  int participant_id = -1;  // LOLA_PARTICIPANT_ID (the launcher's), else -1: Fast DDS picks
   std::string log_level = "info";  // --log-level error|warn|info|debug
   // --rt-priority N: SCHED_FIFO priority of the process's threads (the middleware's too, as
   // they are created after it is set); 0: normal scheduling. Refused rights are a warning.

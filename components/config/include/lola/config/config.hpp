@@ -54,6 +54,11 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file);
 /// Reads and parses a YAML file; throws ConfigError if it is missing or malformed.
 YAML::Node read_yaml_file(const std::string& path);
 
+/// The 1-based line of the dotted key `key_path` ("ik.null_space.comfort_posture") in the
+/// YAML file `path`; 0 if the file or the key is not there. For checks that need more than the
+/// file (a name looked up in another file) and so run after load_file().
+int line_of_key(const std::string& path, const std::string& key_path);
+
 /// Visitor that fills a config struct from a YAML mapping.
 class Reader {
  public:

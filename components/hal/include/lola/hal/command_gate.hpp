@@ -58,6 +58,12 @@ class CommandGate {
   /// state_tick + 1 and returns true. `measured` is the sample's joint position (held while
   /// idle).
   bool on_device_tick(uint64_t state_tick, device::JointSetpoints& out);
+  /// The device sample of `state_tick` was rejected: the controller never sees it and does
+  /// not answer it, so the gate does, with its own command for state_tick + 1 by the rules
+  /// of a miss (extrapolated, then held, then damped; the idle hold before the controller's
+  /// first command). A lockstep device thus gets one answer per tick, and a real one is not
+  /// left to its own watchdog. False if there is nothing safe to send (no posture known yet).
+  bool on_rejected_device_tick(uint64_t state_tick, device::JointSetpoints& out);
   /// The posture held while no controller has commanded yet (the device's measured one at
   /// the first sample; set by the node).
   void set_idle_position(const Eigen::VectorXd& q) { idle_position_ = q; }
@@ -69,6 +75,9 @@ class CommandGate {
   bool has_idle_position() const { return idle_position_.size() > 0; }
 
  private:
+  // The gate's own command for state_tick + 1, from the controller's last one (last_).
+  void substitute(uint64_t state_tick, device::JointSetpoints& out);
+
   device::CommandChecker checker_;
   CommandGateConfig config_;
   double tick_s_;
@@ -78,6 +87,7 @@ class CommandGate {
   Eigen::VectorXd idle_position_;
   GateMode mode_ = GateMode::kIdle;
   uint64_t misses_ = 0;
+  uint64_t answered_rejected_ = 0;  // tick of the last command sent for a rejected sample
 };
 
 }  // namespace lola::hal

@@ -28,9 +28,14 @@ struct NodeConfig {
   // matched, a sample whose command tick is one of its apply ticks waits for that output, and
   // while an observer is matched a sample waits for the estimate of its tick, so a run does
   // not depend on timing; at most lockstep_wait_s, then it is answered without (counted).
+  // Longer than the mpc_stabilizer's own wait for its inputs (2 s), which this one contains,
+  // and shorter than the simulator's lockstep_timeout_s (5 s). Seconds, not tenths: a 2-core
+  // machine busy with builds stalls single hops for over 0.3 s, and every expired wait is a
+  // run that differs from the one before (seen: a lockstep push_in_place that fell). A dead
+  // producer does not cost this per tick: it is unmatched within the participant lease (2 s).
   int stabilizer_period_ticks = 20;  // [ticks]
   int stabilizer_delay_ticks = 4;    // [ticks]
-  double lockstep_wait_s = 0.1;
+  double lockstep_wait_s = 3.0;
   template <class V>
   void visit(V& v) {
     algorithm.visit(v);

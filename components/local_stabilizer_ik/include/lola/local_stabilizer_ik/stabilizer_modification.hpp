@@ -52,6 +52,13 @@
 //   target does not move. Stance offsets are NOT faded: fading would slide a loaded foot on
 //   the ground; they go away at the foot's next swing (carry).
 //
+// Re-anchored plans: a revision whose CoM starts with the executed CoM modification
+// (WalkingPattern::absorbed_com_offset a, velocity a_v; the planner's answer to a touchdown)
+// takes it over where it is first applied (its start tick, up to kAbsorbWindowTicks later): Delta x_b -= a / (r w), Delta xdot_b -= a_v / (r w),
+// so w_id + Delta x_com is continuous and the shift the moved foot now carries in the plan is
+// not counted twice (without this the CoM offset outlives the step and every following step
+// is moved again). With w < 0.5 (fading) a / r is taken; not engaged, nothing (a is 0 then).
+//
 // Fade: w = s(f), s the quintic smootherstep (C2 at both ends), f in [0, 1] moving by
 // dt / fade_time_s per tick towards 1 while the newest command in force is fresh (its
 // apply_tick at most stale_after_s old) and not MODE_OFF, towards 0 otherwise (no command
@@ -171,6 +178,7 @@ struct StabilizerModificationCounters {
   uint64_t step_targets_frozen = 0;   // applied within freeze_before_touchdown_s of touchdown
   uint64_t stale_fades = 0;           // fade-outs because the command in force went stale
   uint64_t resets = 0;                // reset() and tick jumps
+  uint64_t com_offsets_absorbed = 0;  // plan revisions that took over Delta x_com (below)
 };
 
 /// The executed offset of one foot from w_id, world frame.
@@ -187,6 +195,7 @@ class StabilizerModification {
   static constexpr int kMaxPending = 8;          // commands waiting for their apply_tick
   static constexpr int kRevisionMemory = 8;      // plan revisions remembered as known
   static constexpr uint64_t kMaxTickGap = 1000;  // a larger jump between apply() calls resets
+  static constexpr uint64_t kAbsorbWindowTicks = 20;  // a revision first applied later absorbs nothing
 
   enum class Offer { kAccepted, kRejected };
 

@@ -16,7 +16,11 @@ struct NodeConfig {
   // local_stabilizer_ik's body_mass_ratio) and M the total mass, from the robot files.
   std::string foot_mass_link = "l_foot";
   double estimate_stale_s = 0.005;     // an older estimate: use the hal's phi_m instead [s]
-  double lockstep_wait_s = 0.1;        // lockstep: wait this long for a solve's inputs [s]
+  double lockstep_wait_s = 2.0;        // lockstep: wait this long for a solve's inputs [s]
+  // What of the observer's estimate the model starts from: "all" (phi, phidot, z, zdot and
+  // the disturbance) or "inclination" (phi, phidot; z from the static compression, zdot 0, as
+  // lola_closed_loop, which runs without the observer).
+  std::string estimate_states = "all";
   template <class V>
   void visit(V& v) {
     algorithm.visit(v);
@@ -25,6 +29,7 @@ struct NodeConfig {
     v.field("foot_mass_link", foot_mass_link, "link whose subtree is the model's foot mass");
     v.field("estimate_stale_s", estimate_stale_s, "[s]", config::Range{0.0, 1.0});
     v.field("lockstep_wait_s", lockstep_wait_s, "[s]", config::Range{0.001, 10.0});
+    v.choice("estimate_states", estimate_states, {"all", "inclination"}, "estimate states the model starts from");
   }
 };
 

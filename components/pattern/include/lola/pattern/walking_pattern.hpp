@@ -153,6 +153,10 @@ class WalkingPattern {
   double step_time_s = 0.0;           // nominal step duration [s]
   double double_support_ratio = 0.0;  // share of the step time in double support [-]
   double com_height_m = 0.0;          // CoM height of the LIPM over the ground [m]
+  // The executed CoM modification this revision took over at start_tick (WalkingPlan
+  // absorbed_com_offset), world frame; 0 if none.
+  Eigen::Vector2d absorbed_com_offset = Eigen::Vector2d::Zero();           // [m]
+  Eigen::Vector2d absorbed_com_velocity_offset = Eigen::Vector2d::Zero();  // [m/s]
   std::vector<Footstep> footsteps;    // contact schedule, in time order
 
   /// Reserves the message bounds (kMaxSegments, kMaxFootsteps): filling the pattern from a

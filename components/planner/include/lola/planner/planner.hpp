@@ -63,6 +63,14 @@ struct Touchdown {
   uint32_t step_index = 0;  // PlannedStep::index / Footstep.index
   Foot side = Foot::kLeft;
   Pose2 pose;  // actual sole centre and heading
+  // The stabilizer's executed CoM modification at com_offset_tick (ExecutedModification
+  // touchdown_com_offset, touchdown_com_velocity_offset at touchdown_tick: the touchdown's own,
+  // whichever later sample the node reads; world frame). The re-anchored plan starts its CoM
+  // with it (extrapolated to the plan's start tick) and says so in absorbed_com_offset: the
+  // feet moved with it, so it becomes part of w_id instead of being counted again on top.
+  Eigen::Vector2d com_offset = Eigen::Vector2d::Zero();           // [m]
+  Eigen::Vector2d com_velocity_offset = Eigen::Vector2d::Zero();  // [m/s]
+  Tick com_offset_tick = 0;
 };
 
 /// What a call did.
@@ -132,6 +140,8 @@ class Planner {
   struct Reanchor {
     uint32_t step_index = 0;
     Pose2 planned, actual;
+    Eigen::Vector2d com_offset = Eigen::Vector2d::Zero(), com_velocity_offset = Eigen::Vector2d::Zero();
+    Tick com_offset_tick = 0;
   };
   struct Draft;
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "lola/test/files.hpp"
+#include "lola/test/json.hpp"
 #include "lola/test/process.hpp"
 
 namespace lola::test {
@@ -14,8 +16,26 @@ namespace lola::test {
 RunResult compose_run(const std::string& source_dir, const std::string& bin_dir, int domain,
                       const std::vector<std::string>& args, Milliseconds timeout);
 
+/// A run into `out`/`name` (its --out; --runs-dir `out`): the result and that directory.
+struct ComposeRunIn {
+  RunResult result;
+  std::string dir;
+};
+ComposeRunIn compose_run_in(const std::string& source_dir, const std::string& bin_dir, TempDir& out,
+                            const std::string& name, const std::vector<std::string>& args, int domain,
+                            Milliseconds timeout);
+
+/// The metrics.json in a run's --out directory; throws std::runtime_error naming the
+/// directory if there is none.
+Json metrics_of(const std::string& dir);
+inline Json metrics_of(const ComposeRunIn& run) { return metrics_of(run.dir); }
+
 /// metrics.json without its wall-clock `timing` block: the part two lockstep runs of the same
 /// scenario give identically.
 std::string metrics_without_timing(const std::string& metrics);
+
+/// Where two texts first differ, for a failure message: "line N:\n  a: ...\n  b: ..." with
+/// the line counts of both; empty if they are equal.
+std::string first_difference(const std::string& a, const std::string& b);
 
 }  // namespace lola::test

@@ -1,0 +1,105 @@
+# The hardware graph that `deploy/compose run --device hw --scenario F` plays a scenario on:
+# deploy/graphs/sim.yaml with the device swapped for the robot link. Only the device entries
+# differ (tests/integration/hardware_bridge checks it): `sim` is the simulator started as the
+# "robot" (`--device udp://...`: the wire protocol of docs/hardware_protocol.md instead of
+# the DDS device topics; truth, pushes and control stay on DDS), and `bridge` is
+# lola_hardware_bridge, which serves device/state and device/command to the rest of the
+# graph. The link's UDP ports follow the domain (robot "2<domain>0", bridge "2<domain>1":
+# 2950 / 2951 on domain 95, 21010 / 21011 on 101), so graphs on different domains never
+# share a port.
+#
+# From sim.yaml:
+# The simulation graph that `deploy/compose run --scenario F` plays a scenario on:
+# simulator -> hal -> local_stabilizer_ik -> hal -> simulator, the planner feeding the plan,
+# lola_record, which writes the per-tick record.csv of the main signals, and lola_scenario,
+# which publishes the scenario's commands and pushes, measures it and ends the graph; the
+# observer and the mpc_stabilizer (the scenario's stabilizer.mode, off publishes a zero
+# modification) feed the local_stabilizer_ik.
+name: hw
+description: "simulator as the robot over the wire protocol, hardware bridge, hal, planner, observer, mpc_stabilizer, local_stabilizer_ik, recorder and the scenario player"
+vars:                                    # paths relative to the repository root (the components' cwd)
+  mode: --lockstep                       # or --realtime
+  rt_priority: "0"                       # SCHED_FIFO priority of the 1 kHz loop (compose run --realtime: 20)
+  sim_config: config/lola_sim.yaml     # compose run: the scenario's (seed, terrain, start_paused)
+  scenario: config/scenarios/stand.yaml
+  out: runs/sim-graph                    # compose run puts its own output directory here
+  stabilizer_mode: "off"                 # compose run: the scenario's stabilizer.mode (off | heuristic | mpc)
+  stabilizer_horizon_s: "0.8"            # compose run: the scenario's stabilizer.horizon_s [s]
+  # The device side's own vars (compose run --device hw --link-fault KEY=VALUE): faults the
+  # robot injects into its STATE frames and the bridge into its COMMAND frames (tests).
+  link_drop: "0"                         # fraction of frames dropped, each direction
+  link_corrupt: "0"                      # fraction with one bit flipped
+  link_duplicate: "0"                    # fraction sent twice
+  link_reorder: "0"                      # fraction sent after the next one
+  link_delay_ms: "0"                     # added delay of every frame [ms]
+  link_seed: "1"                         # of the robot's draws; the bridge's: "1${link_seed}"
+components:
+  sim:
+    executable: lola_sim
+    args: [--config, "${sim_config}", "${mode}", "--rt-priority=${rt_priority}",
+           --device, "udp://127.0.0.1:2${domain}0", --controller, "127.0.0.1:2${domain}1",
+           --link-drop, "${link_drop}", --link-corrupt, "${link_corrupt}", --link-duplicate, "${link_duplicate}",
+           --link-reorder, "${link_reorder}", --link-delay-ms, "${link_delay_ms}", --link-seed, "${link_seed}"]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: never}
+    required: true
+  bridge:
+    executable: lola_hardware_bridge
+    args: [--config, "${root}/config/hardware_bridge.yaml", "${mode}", "--rt-priority=${rt_priority}",
+           --listen, "127.0.0.1:2${domain}1", --robot, "127.0.0.1:2${domain}0",
+           --link-drop, "${link_drop}", --link-corrupt, "${link_corrupt}", --link-duplicate, "${link_duplicate}",
+           --link-reorder, "${link_reorder}", --link-delay-ms, "${link_delay_ms}", --link-seed, "1${link_seed}"]
+    depends_on: [sim]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  hal:
+    executable: lola_hal
+    args: [--config, "${root}/config/hal.yaml", "${mode}", "--rt-priority=${rt_priority}"]
+    depends_on: [sim]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  planner:
+    executable: lola_planner
+    args: [--config, "${root}/config/planner.yaml"]
+    depends_on: [hal]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  observer:
+    executable: lola_observer
+    args: [--config, "${root}/config/observer.yaml", "${mode}"]
+    depends_on: [planner]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: false                      # without it: the hal's phi_m
+  mpc:
+    executable: lola_mpc_stabilizer
+    args: [--config, "${root}/config/mpc_stabilizer.yaml", "${mode}", --mode, "${stabilizer_mode}", --horizon-s, "${stabilizer_horizon_s}"]
+    depends_on: [observer]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: false                      # without it: w_mod fades back to w_id
+  lsik:
+    executable: lola_local_stabilizer_ik
+    args: [--config, "${root}/config/local_stabilizer_ik.yaml", "${mode}", "--rt-priority=${rt_priority}"]
+    depends_on: [planner]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
+    required: true
+  record:
+    executable: lola_record
+    args: [--out, "${out}"]
+    depends_on: [sim]
+    ready: {line: READY, timeout_s: 30}
+    restart: {policy: never}
+    required: false
+  scenario:
+    executable: lola_scenario
+    args: [--scenario, "${scenario}", --out, "${out}", --sim-paused]
+    depends_on: [lsik, record, mpc]
+    ready: {line: READY, timeout_s: 60}
+    restart: {policy: never}
+    required: true
+    exits_graph: true
