@@ -6,4 +6,4 @@ seed: 1
 gait: {mode: step_in_place, step_time_s: 0.8}
 terrain: {kind: flat}
 stabilizer: {mode: off}
-success: {no_fall: true, max_inclination_deg: 5.0, max_foot_placement_error_m: 0.01}
+success: {no_fall: true, max_inclination_deg: 5.0, max_foot_placement_error_m: 0.01, max_step_placement_error_m: 0.01}

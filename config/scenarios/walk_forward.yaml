@@ -6,4 +6,4 @@ seed: 1
 gait: {mode: walk, step_time_s: 0.8, velocity: [0.3, 0.0, 0.0]}
 terrain: {kind: flat}
 stabilizer: {mode: off}
-success: {no_fall: true, max_inclination_deg: 5.0, min_distance_m: 5.0}
+success: {no_fall: true, max_inclination_deg: 5.0, min_distance_m: 5.0, max_step_placement_error_m: 0.01}

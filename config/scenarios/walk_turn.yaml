@@ -12,4 +12,4 @@ gait:
     - {at_s: 9.0, mode: stand}
 terrain: {kind: flat}
 stabilizer: {mode: off}
-success: {no_fall: true, max_inclination_deg: 5.0, final_yaw_deg: 90.0, final_yaw_tolerance_deg: 10.0}
+success: {no_fall: true, max_inclination_deg: 5.0, final_yaw_deg: 90.0, final_yaw_tolerance_deg: 10.0, max_step_placement_error_m: 0.01}

@@ -30,13 +30,16 @@ ComposeRun compose_run(lola::test::TempDir& out, const std::string& name,
 void print_figures(const char* what, const Json& m) {
   std::printf(
       "[ figures  ] %s: fell %s, max |inclination| x %.2f y %.2f deg, rms x %.2f y %.2f deg, "
-      "distance %.2f m, final yaw %.1f deg, foot placement max %.4f m mean %.4f m, missed %lld "
-      "of %lld ticks, loop latency p50 %.0f p99 %.0f us\n",
+      "distance %.2f m, final yaw %.1f deg, foot placement max %.4f m mean %.4f m, step "
+      "placement max %.4f m mean %.4f m, missed %lld of %lld ticks, loop latency p50 %.0f p99 "
+      "%.0f us\n",
       what, m["fell"].as_bool() ? "yes" : "no", m["max_abs_inclination_deg"]["x"].as_number(),
       m["max_abs_inclination_deg"]["y"].as_number(), m["rms_inclination_deg"]["x"].as_number(),
       m["rms_inclination_deg"]["y"].as_number(), m["distance_m"].as_number(),
       m["final_yaw_deg"].as_number(), m["foot_placement_error_m"]["max"].as_number(),
-      m["foot_placement_error_m"]["mean"].as_number(), m["missed_ticks"].as_int(),
+      m["foot_placement_error_m"]["mean"].as_number(),
+      m["step_placement_error_m"]["max"].as_number(),
+      m["step_placement_error_m"]["mean"].as_number(), m["missed_ticks"].as_int(),
       m["ticks"].as_int(), m["timing"]["loop_latency_us"]["p50"].as_number(),
       m["timing"]["loop_latency_us"]["p99"].as_number());
 }
@@ -55,6 +58,7 @@ TEST(Walking, StepsInPlaceFor20SecondsInLockstep) {
   // odometry; a slipping foot would show here).
   EXPECT_GE(m["foot_placement_error_m"]["touchdowns"].as_int(), 20);
   EXPECT_LT(m["foot_placement_error_m"]["max"].as_number(), 0.01);
+  EXPECT_LT(m["step_placement_error_m"]["max"].as_number(), 0.01);
   // The recorder logged the run against the plan.
   const auto record = lola::test::read_file(run.dir + "/record.csv");
   ASSERT_TRUE(record) << "no record.csv";
@@ -71,6 +75,10 @@ TEST(Walking, WalksFiveMetresAt0_3InLockstep) {
   print_figures("walk forward 0.3 m/s, lockstep", m);
   EXPECT_FALSE(m["fell"].as_bool());
   EXPECT_GE(m["distance_m"].as_number(), 5.0);
+  // Each step lands within 1 cm of the planned step from the foot it was planned from (the
+  // world error also holds leg odometry's drift, ~1 mm per step: planned_touchdowns.hpp).
+  EXPECT_GE(m["step_placement_error_m"]["steps"].as_int(), 20);
+  EXPECT_LT(m["step_placement_error_m"]["max"].as_number(), 0.01);
 }
 
 TEST(Walking, TurnsNinetyDegreesToWithinTen) {
@@ -81,6 +89,8 @@ TEST(Walking, TurnsNinetyDegreesToWithinTen) {
   const Json m = metrics_of(run);
   print_figures("walk and turn 90 deg, lockstep", m);
   EXPECT_FALSE(m["fell"].as_bool());
+  EXPECT_GE(m["step_placement_error_m"]["steps"].as_int(), 10);
+  EXPECT_LT(m["step_placement_error_m"]["max"].as_number(), 0.01);
   EXPECT_NEAR(m["final_yaw_deg"].as_number(), 90.0, 10.0);
 }
 

@@ -1,7 +1,9 @@
 // ScenarioMetrics: inclination max / rms in degrees, distance, fall time, missed samples, the
 // success criteria in order (fall, inclination, distance, final heading with wrap-around,
-// foot placement), and the keys of metrics.json. PlannedTouchdowns: each footstep reported
-// once, at its touchdown tick, across revisions.
+// foot placement, step placement), and the keys of metrics.json. PlannedTouchdowns: each
+// footstep reported once, at its touchdown tick, across revisions. StepPlacement: the step
+// taken against the step planned, free of the odometry drift the world placement error
+// accumulates.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -256,6 +258,25 @@ TEST(ScenarioMetrics, FootPlacementCriterionAndStatistics) {
   EXPECT_EQ(number_of(json, "touchdowns", "foot_placement_error_m"), 4.0);
 }
 
+TEST(ScenarioMetrics, StepPlacementCriterionAndStatistics) {
+  ScenarioConfig config = lenient();
+  config.success.max_step_placement_error_m = 0.01;
+  ScenarioMetrics metrics(config, kTick);
+  metrics.add(sample(1, 0, 0));
+  metrics.add_step_placement(std::nan(""));  // the first touchdown: nothing to measure
+  metrics.add_step_placement(0.004);
+  metrics.add_step_placement(0.01);
+  EXPECT_EQ(metrics.failure(), "");  // at the limit
+  metrics.add_step_placement(0.013);
+  EXPECT_NEAR(metrics.max_step_placement_error_m(), 0.013, 1e-15);
+  const std::string failure = metrics.failure();
+  EXPECT_NE(failure.find("step placement error 0.013 m > 0.01 m"), std::string::npos) << failure;
+  const std::string json = metrics.to_json(TimingMetrics{}, 0);
+  EXPECT_NEAR(number_of(json, "max", "step_placement_error_m"), 0.013, 1e-9);
+  EXPECT_NEAR(number_of(json, "mean", "step_placement_error_m"), 0.009, 1e-9);
+  EXPECT_EQ(number_of(json, "steps", "step_placement_error_m"), 3.0);
+}
+
 TEST(ScenarioMetrics, NoTouchdownNoPlacementError) {
   const ScenarioConfig config = lenient();
   ScenarioMetrics metrics(config, kTick);
@@ -315,7 +336,8 @@ TEST(ScenarioMetrics, JsonHasEveryKey) {
   const std::string json = metrics.to_json(timing, 3);
 
   for (const char* key : {"fell", "fall_time_s", "max_abs_inclination_deg", "rms_inclination_deg",
-                          "distance_m", "final_yaw_deg", "foot_placement_error_m", "ticks",
+                          "distance_m", "final_yaw_deg", "foot_placement_error_m",
+                          "step_placement_error_m", "ticks",
                           "missed_ticks", "pushes", "impulse_Ns", "timing", "success", "failure"})
     EXPECT_TRUE(has_key(json, key)) << key << " missing in\n" << json;
   EXPECT_NEAR(number_of(json, "final_yaw_deg"), 45.0, 1e-6);
@@ -447,6 +469,49 @@ TEST(PlannedTouchdowns, NotAgainForALaterRevisionOfTheSameStep) {
   third.footsteps = {footstep(8, 0.1)};
   fresh.at_tick(third, 2200, [&](const pattern::Footstep&) { ++calls; });
   EXPECT_EQ(calls, 1);
+}
+
+// Walking with re-anchored plans: each revision moves the following steps to where odometry
+// saw the last one land, odometry misses 1 mm of each step, the controllers take every step
+// 3 mm long. The world error grows by 1 mm per step; the step error stays at 3 mm.
+TEST(StepPlacement, IsTheTakenStepAgainstThePlannedStepFreeOfOdometryDrift) {
+  StepPlacement placement;
+  const double step_length = 0.24, taken = step_length + 0.003, odometry = taken - 0.001;
+  double truth_x = 0.0, odometry_x = 0.0;
+  double world_error = 0.0;
+  for (uint32_t i = 0; i < 10; ++i) {
+    pattern::WalkingPattern plan;  // the revision in force at touchdown i
+    plan.revision = i + 1;
+    pattern::Footstep previous = footstep(i - 1, 0.0), current = footstep(i, 0.8);
+    previous.position.x() = odometry_x;  // re-anchored at the last touchdown
+    current.position.x() = odometry_x + step_length;
+    plan.footsteps = i == 0 ? std::vector<pattern::Footstep>{current}
+                            : std::vector<pattern::Footstep>{previous, current};
+    truth_x += i == 0 ? step_length : taken;
+    odometry_x += i == 0 ? step_length : odometry;
+    const double error = placement.at_touchdown(plan, current, Eigen::Vector2d(truth_x, 0.0));
+    world_error = std::abs(truth_x - current.position.x());
+    if (i == 0) {
+      EXPECT_TRUE(std::isnan(error));
+    } else {
+      EXPECT_NEAR(error, 0.003, 1e-12) << i;
+    }
+  }
+  EXPECT_NEAR(world_error, 0.003 + 8 * 0.001, 1e-12);  // what foot_placement_error_m measures
+}
+
+TEST(StepPlacement, AStepMissingFromTheRevisionIsTakenAsItWasPlanned) {
+  StepPlacement placement;
+  pattern::WalkingPattern first;
+  pattern::Footstep a = footstep(1, 0.8);
+  a.position = Eigen::Vector3d(0.0, 0.1, 0.0);
+  first.footsteps = {a};
+  EXPECT_TRUE(std::isnan(placement.at_touchdown(first, a, Eigen::Vector2d(0.0, 0.1))));
+  pattern::WalkingPattern second;  // step 1 no longer in the plan's window
+  pattern::Footstep b = footstep(2, 1.6);
+  b.position = Eigen::Vector3d(0.2, -0.1, 0.0);
+  second.footsteps = {b};
+  EXPECT_NEAR(placement.at_touchdown(second, b, Eigen::Vector2d(0.205, -0.1)), 0.005, 1e-12);
 }
 
 TEST(PlannedTouchdowns, TwoStepsAtTheSameTickBothReported) {

@@ -258,6 +258,7 @@ int run(const Files& files) {
   local_stabilizer_ik::TaskTargets targets;
   scenario::ScenarioMetrics metrics(scenario, pattern::kTickPeriodS);
   scenario::PlannedTouchdowns planned_touchdowns;
+  scenario::StepPlacement step_placement;
   std::size_t next_change = 0;
   std::optional<double> fall_time;
   uint64_t reanchors = 0, rejected = 0;
@@ -428,6 +429,7 @@ int run(const Files& files) {
     planned_touchdowns.at_tick(plan, truth.tick, [&](const pattern::Footstep& step) {
       const int f = pattern::foot_index(step.side);
       metrics.add_touchdown((truth.sole_position[f].head<2>() - step.position.head<2>()).norm());
+      metrics.add_step_placement(step_placement.at_touchdown(plan, step, truth.sole_position[f].head<2>()));
     });
     while (next_change < scenario.gait.changes.size() &&
            truth.tick >= static_cast<uint64_t>(std::llround(scenario.gait.changes[next_change].at_s / pattern::kTickPeriodS))) {

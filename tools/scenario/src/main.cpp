@@ -280,6 +280,7 @@ class ScenarioPlayer {
           const int f = lola::pattern::foot_index(step.side);
           const Eigen::Vector2d actual(m.foot_position()[3 * f], m.foot_position()[3 * f + 1]);
           metrics_.add_touchdown((actual - step.position.head<2>()).norm());
+          metrics_.add_step_placement(step_placement_.at_touchdown(plans_.active(), step, actual));
         });
     }
     while (next_change_ < s_.gait.changes.size() &&
@@ -366,6 +367,7 @@ class ScenarioPlayer {
   std::mutex plans_mutex_;
   lola::pattern::PlanFollower plans_;
   lola::scenario::PlannedTouchdowns touchdowns_;
+  lola::scenario::StepPlacement step_placement_;
   std::size_t next_change_ = 0;  // gait.changes[next_change_] is published next
   lola::bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType> plans_in_;
   lola::bus::CallbackReader<lola_msgs::msg::DeviceStatePubSubType> state_;

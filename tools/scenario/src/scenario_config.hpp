@@ -104,6 +104,9 @@ struct SuccessConfig {
   double final_yaw_tolerance_deg = 180.0;   // ... within this (180: not checked) [deg]
   // Each planned touchdown: |actual - planned sole centre| in the plane below this [m].
   double max_foot_placement_error_m = 1.0;
+  // Each step from the second touchdown on: |step taken - step planned| below this [m]
+  // (planned_touchdowns.hpp: free of the leg odometry's drift).
+  double max_step_placement_error_m = 1.0;
   template <class V>
   void visit(V& v) {
     v.field("no_fall", no_fall);
@@ -112,6 +115,8 @@ struct SuccessConfig {
     v.field("final_yaw_deg", final_yaw_deg, "[deg]", config::Range{-3600.0, 3600.0});
     v.field("final_yaw_tolerance_deg", final_yaw_tolerance_deg, "[deg]", config::Range{0.0, 180.0});
     v.field("max_foot_placement_error_m", max_foot_placement_error_m, "[m]",
+            config::Range{0.0, 10.0});
+    v.field("max_step_placement_error_m", max_step_placement_error_m, "[m]",
             config::Range{0.0, 10.0});
   }
 };

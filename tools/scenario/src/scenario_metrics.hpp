@@ -82,6 +82,14 @@ class ScenarioMetrics {
     sum_placement_error_m_ += placement_error_m;
   }
   double max_foot_placement_error_m() const { return max_placement_error_m_; }
+  /// A step's placement error (StepPlacement) [m]; NaN (the first touchdown) is not counted.
+  void add_step_placement(double error_m) {
+    if (!std::isfinite(error_m)) return;
+    ++steps_;
+    max_step_error_m_ = std::max(max_step_error_m_, error_m);
+    sum_step_error_m_ += error_m;
+  }
+  double max_step_placement_error_m() const { return max_step_error_m_; }
   /// Final heading minus the scenario's target, wrapped to (-180, 180] [deg].
   double final_yaw_error_deg() const {
     const double e = std::remainder(last_.base_yaw * 180.0 / M_PI - scenario_.success.final_yaw_deg, 360.0);
@@ -110,6 +118,9 @@ class ScenarioMetrics {
     if (max_placement_error_m_ > c.max_foot_placement_error_m)
       return "foot placement error " + number(max_placement_error_m_) + " m > " + number(c.max_foot_placement_error_m) +
              " m";
+    if (max_step_error_m_ > c.max_step_placement_error_m)
+      return "step placement error " + number(max_step_error_m_) + " m > " + number(c.max_step_placement_error_m) +
+             " m";
     return "";
   }
 
@@ -130,6 +141,9 @@ class ScenarioMetrics {
     j += "  \"foot_placement_error_m\": {\"max\": " + number(max_placement_error_m_) + ", \"mean\": " +
          number(touchdowns_ ? sum_placement_error_m_ / static_cast<double>(touchdowns_) : 0.0) +
          ", \"touchdowns\": " + std::to_string(touchdowns_) + "},\n";
+    j += "  \"step_placement_error_m\": {\"max\": " + number(max_step_error_m_) + ", \"mean\": " +
+         number(steps_ ? sum_step_error_m_ / static_cast<double>(steps_) : 0.0) +
+         ", \"steps\": " + std::to_string(steps_) + "},\n";
     j += "  \"duration_s\": " + number(elapsed_s()) + ",\n";
     j += "  \"ticks\": " + std::to_string(ticks_) + ",\n";
     j += "  \"samples_missed\": " + std::to_string(samples_missed_) + ",\n";
@@ -178,6 +192,9 @@ class ScenarioMetrics {
   uint64_t touchdowns_ = 0;
   double max_placement_error_m_ = 0.0;
   double sum_placement_error_m_ = 0.0;
+  uint64_t steps_ = 0;
+  double max_step_error_m_ = 0.0;
+  double sum_step_error_m_ = 0.0;
 };
 
 }  // namespace lola::scenario
