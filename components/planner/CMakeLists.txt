@@ -14,6 +14,6 @@ lola_target_warnings(lola_planner_core)
 
 # lola_planner: the planner on the bus (src/node.cpp; README.md lists its ports).
 add_executable(lola_planner src/main.cpp src/node.cpp)
-target_link_libraries(lola_planner PRIVATE lola_planner_core lola_bus)
+target_link_libraries(lola_planner PRIVATE lola_planner_core lola_bus lola_device)
 target_compile_definitions(lola_planner PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lola_target_warnings(lola_planner)

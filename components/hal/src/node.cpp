@@ -8,7 +8,9 @@
 //                                                     extrapolate / hold / damp commands
 //   out  rt/lola/health                 Health        safety state and reason, counters
 // Both inputs are handled on the middleware's receive thread (CallbackReader: a forwarded
-// command costs no extra thread wake-up), serialized by one mutex.
+// command costs no extra thread wake-up), serialized by one mutex. A device/state tick that
+// does not continue the device's count is refused (samples_stray); a restarted device is
+// believed after three samples of its new count (lola/device/tick_sequence.hpp).
 #include "lola/bus/node.hpp"
 
 #include <chrono>
@@ -19,6 +21,7 @@
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/device/message_translators.hpp"
+#include "lola/device/tick_sequence.hpp"
 #include "lola_msgs/msg/DeviceStatePubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
 #include "lola_msgs/msg/SensorStatePubSubTypes.h"
@@ -29,8 +32,6 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace valid = lola_msgs::msg::SensorState_Constants;
-
-constexpr uint64_t kRestartTicks = 50;
 
 void from_message(const lola_msgs::msg::DeviceState& m, DeviceSample& s) {
   s.tick = m.tick();
@@ -91,6 +92,7 @@ class HalNode {
         samples_accepted_(ctx.health().counter("samples_accepted")),
         samples_rejected_(ctx.health().counter("samples_rejected")),
         samples_duplicate_(ctx.health().counter("samples_duplicate")),
+        samples_stray_(ctx.health().counter("samples_stray")),
         commands_forwarded_(ctx.health().counter("commands_forwarded")),
         commands_rejected_(ctx.health().counter("commands_rejected")),
         commands_clamped_(ctx.health().counter("commands_clamped")),
@@ -134,12 +136,29 @@ class HalNode {
   void on_device_state(const lola_msgs::msg::DeviceState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     from_message(m, raw_);
-    // Far behind the last tick: the device restarted (a reordered sample is only a few behind).
-    if (have_sample_ && raw_.tick + kRestartTicks < sample_.tick) {
-      log::warn("device tick went back from ", sample_.tick, " to ", raw_.tick,
-                ": device restarted, resynchronizing");
-      converter_.reset();
-      gate_.reset();
+    // A tick that does not continue the device's count is refused (a second writer, a
+    // reordered or replayed sample); a new count that keeps going is a restarted device.
+    switch (ticks_.offer(raw_.tick)) {
+      case device::TickSequence::Verdict::kStray: {
+        const int64_t n = samples_stray_.fetch_add(1) + 1;
+        if (log::worth_logging(n))
+          log::warn("refused device/state of tick ", raw_.tick, ": the device's last tick is ",
+                    ticks_.last(), " (", n, " stray so far)");
+        snprintf(last_problem_.data(), last_problem_.size(),
+                 "refused device/state: tick %llu does not follow %llu",
+                 static_cast<unsigned long long>(raw_.tick),
+                 static_cast<unsigned long long>(ticks_.last()));
+        last_problem_ns_ = bus::monotonic_ns();
+        return;
+      }
+      case device::TickSequence::Verdict::kRestart:
+        log::warn("device tick went back from ", sample_.tick, " to ", raw_.tick,
+                  ": device restarted, resynchronizing");
+        converter_.reset();
+        gate_.reset();
+        break;
+      default:
+        break;
     }
     if (have_sample_ && raw_.tick == sample_.tick) {
       // A re-delivery, or a paused device reporting its standby state: the same sensors
@@ -242,6 +261,8 @@ class HalNode {
   std::atomic<int64_t>& samples_accepted_;
   std::atomic<int64_t>& samples_rejected_;
   std::atomic<int64_t>& samples_duplicate_;
+  std::atomic<int64_t>& samples_stray_;  // device/state ticks that did not continue the count
+  device::TickSequence ticks_;
   std::atomic<int64_t>& commands_forwarded_;
   std::atomic<int64_t>& commands_rejected_;
   std::atomic<int64_t>& commands_clamped_;

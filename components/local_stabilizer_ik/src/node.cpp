@@ -49,6 +49,7 @@
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
+#include "lola/device/tick_sequence.hpp"
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
 #include "lola/local_stabilizer_ik/stabilizer_messages.hpp"
 #include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
@@ -103,6 +104,7 @@ class LocalStabilizerIkNode {
         commands_published_(ctx.health().counter("commands_published")),
         samples_without_plan_(ctx.health().counter("samples_without_plan")),
         samples_invalid_(ctx.health().counter("samples_invalid")),
+        samples_stray_(ctx.health().counter("samples_stray")),
         resyncs_(ctx.health().counter("resyncs")),
         plans_accepted_(ctx.health().counter("plans_accepted")),
         plans_refused_(ctx.health().counter("plans_refused")),
@@ -280,6 +282,14 @@ class LocalStabilizerIkNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
+    // A tick that does not continue the hal's count: refused, not a restart (tick_sequence.hpp).
+    if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray) {
+      const int64_t n = samples_stray_.fetch_add(1) + 1;
+      if (log::worth_logging(n))
+        log::warn("refused sensors of tick ", m.tick(), ": the last tick is ", ticks_.last(), " (",
+                  n, " stray so far)");
+      return;
+    }
     if (deferred_valid_) {
       if (m.tick() == deferred_.tick()) return;  // a redelivery of the waiting sample
       answer_deferred(true);                     // a newer sample: the device moved on
@@ -467,6 +477,8 @@ class LocalStabilizerIkNode {
   std::atomic<int64_t>& commands_published_;
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& samples_invalid_;
+  std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
+  device::TickSequence ticks_;
   std::atomic<int64_t>& resyncs_;
   std::atomic<int64_t>& plans_accepted_;
   std::atomic<int64_t>& plans_refused_;

@@ -26,6 +26,7 @@
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
+#include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
@@ -48,6 +49,7 @@ class MpcStabilizerNode {
         stabilizer_(config.algorithm, mass_split(robot, config.foot_mass_link)),
         output_(ctx.participant(), bus::topics::kStabilizer),
         solves_(ctx.health().counter("solves")),
+        samples_stray_(ctx.health().counter("samples_stray")),
         solve_us_max_(ctx.health().counter("solve_us_max")),
         samples_without_plan_(ctx.health().counter("samples_without_plan")),
         plans_refused_(ctx.health().counter("plans_refused")),
@@ -174,6 +176,25 @@ class MpcStabilizerNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const uint64_t tick = m.tick();
+    // A tick that does not continue the hal's count is refused (tick_sequence.hpp); a new
+    // count that keeps going is a restarted device: solve from scratch.
+    switch (ticks_.offer(tick)) {
+      case device::TickSequence::Verdict::kStray: {
+        const int64_t n = samples_stray_.fetch_add(1) + 1;
+        if (log::worth_logging(n))
+          log::warn("refused sensors of tick ", tick, ": the last tick is ", ticks_.last(), " (",
+                    n, " stray so far)");
+        return;
+      }
+      case device::TickSequence::Verdict::kRestart:
+        log::warn("sensor tick went back to ", tick, ": device restarted, solving afresh");
+        solved_once_ = false;
+        deferred_valid_ = false;
+        stabilizer_.reset();
+        break;
+      default:
+        break;
+    }
     if (tick % static_cast<uint64_t>(config_.period_ticks) != 0 || (solved_once_ && tick <= last_tick_)) return;
     if (deferred_valid_) {
       if (deferred_.tick() == tick) return;  // a redelivery of the waiting sample
@@ -276,6 +297,8 @@ class MpcStabilizerNode {
   StabilizerInput input_;
   bus::Writer<lola_msgs::msg::StabilizerOutputPubSubType> output_;
   std::atomic<int64_t>& solves_;
+  std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
+  device::TickSequence ticks_;
   std::atomic<int64_t>& solve_us_max_;
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& plans_refused_;

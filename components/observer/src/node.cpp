@@ -24,6 +24,7 @@
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
+#include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
@@ -69,6 +70,7 @@ class ObserverNode {
         estimate_out_(ctx.participant(), bus::topics::kEstimate),
         estimates_published_(ctx.health().counter("estimates_published")),
         estimates_invalid_(ctx.health().counter("estimates_invalid")),
+        samples_stray_(ctx.health().counter("samples_stray")),
         samples_without_plan_(ctx.health().counter("samples_without_plan")),
         restarts_(ctx.health().counter("filter_restarts")),
         non_finite_inputs_(ctx.health().counter("non_finite_inputs")),
@@ -164,6 +166,14 @@ class ObserverNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
+    // A tick that does not continue the hal's count: refused, not a restart (tick_sequence.hpp).
+    if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray) {
+      const int64_t n = samples_stray_.fetch_add(1) + 1;
+      if (log::worth_logging(n))
+        log::warn("refused sensors of tick ", m.tick(), ": the last tick is ", ticks_.last(), " (",
+                  n, " stray so far)");
+      return;
+    }
     last_sample_ns_ = begin_ns;
     const uint64_t tick = m.tick();
     if (published_ && tick == last_tick_ && stepped_last_) {
@@ -274,6 +284,8 @@ class ObserverNode {
   bus::Writer<lola_msgs::msg::InclinationEstimatePubSubType> estimate_out_;
   std::atomic<int64_t>& estimates_published_;
   std::atomic<int64_t>& estimates_invalid_;
+  std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
+  device::TickSequence ticks_;
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& restarts_;
   std::atomic<int64_t>& non_finite_inputs_;

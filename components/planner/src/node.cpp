@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lola/bus/endpoints.hpp"
+#include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/message_translators.hpp"
 #include "lola/planner/planner.hpp"
 #include "lola/planner/robot_stance.hpp"
@@ -112,7 +113,8 @@ class PlannerNode {
         reanchors_(ctx.health().counter("reanchors")),
         touchdowns_ignored_(ctx.health().counter("touchdowns_ignored")),
         below_margin_(ctx.health().counter("plans_below_zmp_margin")),
-        tick_resets_(ctx.health().counter("tick_resets")) {
+        tick_resets_(ctx.health().counter("tick_resets")),
+        ticks_stray_(ctx.health().counter("ticks_stray")) {
     if (config.tick_topic == bus::topics::kDeviceState.name)
       ticks_ = std::make_unique<TopicTickSource<lola_msgs::msg::DeviceStatePubSubType>>(
           ctx.participant(), bus::topics::kDeviceState, ctx.shutdown());
@@ -136,6 +138,7 @@ class PlannerNode {
         std::chrono::nanoseconds(static_cast<int64_t>(config_.startup_settle_s * 1e9)));
     if (ctx_.shutdown().requested()) return 0;
     ticks_->newest(now_, stamp_ns_);
+    ticks_seen_.offer(now_);
     start_up();
     ctx_.health().set_state(bus::HealthState::kOk);
     ctx_.announce_ready();
@@ -145,9 +148,13 @@ class PlannerNode {
       const bus::WaitResult r = ticks_->wait(10ms);
       if (r == bus::WaitResult::kShutdown) break;
       uint64_t tick = now_;
-      if (ticks_->newest(tick, stamp_ns_) && tick != now_) {
+      int64_t stamp_ns = stamp_ns_;
+      if (ticks_->newest(tick, stamp_ns) && tick != now_ && is_stray(tick)) {
+        // refused (tick_sequence.hpp): time goes on with the device's own count
+      } else if (tick != now_) {
         if (tick < now_) restart_standing(tick);
         now_ = tick;
+        stamp_ns_ = stamp_ns;
         last_tick_time = std::chrono::steady_clock::now();
         if (stale) ctx_.health().set_state(bus::HealthState::kOk);
         stale = false;
@@ -236,6 +243,17 @@ class PlannerNode {
   void replay_extensions_until(Tick tick) {
     while (planner_.next_extension() && *planner_.next_extension() <= tick)
       planner_.replan(*planner_.next_extension());
+  }
+
+  /// A newest tick that does not continue the device's count (a second writer, a replayed
+  /// sample): counted and refused. A new count that keeps going is a restarted device.
+  bool is_stray(uint64_t tick) {
+    if (ticks_seen_.offer(tick) != device::TickSequence::Verdict::kStray) return false;
+    const int64_t n = ticks_stray_.fetch_add(1) + 1;
+    if (log::worth_logging(n))
+      log::warn("refused tick ", tick, " on ", config_.tick_topic, ": the device's last tick is ",
+                ticks_seen_.last(), " (", n, " stray so far)");
+    return true;
   }
 
   /// A tick that went back (a simulator reset): stand again from there.
@@ -402,6 +420,8 @@ class PlannerNode {
   std::atomic<int64_t>& touchdowns_ignored_;
   std::atomic<int64_t>& below_margin_;
   std::atomic<int64_t>& tick_resets_;
+  std::atomic<int64_t>& ticks_stray_;  // newest ticks that did not continue the device's count
+  device::TickSequence ticks_seen_;
   std::set<uint32_t> answered_;  // sequence numbers of the commands answered
   uint32_t last_touchdown_count_ = 0;
   uint64_t now_ = 0;

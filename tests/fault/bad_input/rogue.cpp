@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: bad_input_rogue --domain N --out FILE.json [--rounds R] "
-          "[--period-ms P] [--kinds nan,inf,wrong_size,stale_tick,future_tick,out_of_limit]\n");
+          "[--period-ms P] [--kinds nan,inf,wrong_size,stale_tick,future_tick,out_of_limit] "
+          "[--topics all|TOPIC[:KIND+KIND],...]\n");
       return 2;
     }
   }
@@ -266,9 +267,21 @@ int main(int argc, char** argv) {
         return good;
     }
   };
-  auto use = [&](const char* topic) {
-    return args.topics == "all" ||
-           ("," + args.topics + ",").find(std::string(",") + topic + ",") != std::string::npos;
+  // --topics: "all", or a list of TOPIC or TOPIC:KIND+KIND (that topic gets only those kinds).
+  auto use = [&](const char* topic, Kind k) {
+    if (args.topics == "all") return true;
+    std::size_t begin = 0;
+    while (begin <= args.topics.size()) {
+      const std::size_t end = std::min(args.topics.find(',', begin), args.topics.size());
+      const std::string entry = args.topics.substr(begin, end - begin);
+      const std::size_t colon = entry.find(':');
+      if (entry.substr(0, colon) == topic)
+        return colon == std::string::npos ||
+               ("+" + entry.substr(colon + 1) + "+").find(std::string("+") + name_of(k) + "+") !=
+                   std::string::npos;
+      begin = end + 1;
+    }
+    return false;
   };
   auto pause = [&] { std::this_thread::sleep_for(std::chrono::milliseconds(args.period_ms)); };
 
@@ -276,7 +289,7 @@ int main(int argc, char** argv) {
     for (Kind k : kinds) {
       const uint64_t t = tick_for(k);
       // device/state: the hal's input (second writer beside the device)
-      if (use("device/state") && k != Kind::kWrongSize) {  // fixed-size arrays only
+      if (use("device/state", k) && k != Kind::kWrongSize) {  // fixed-size arrays only
         msg::DeviceState s{};
         s.tick(t);
         s.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -302,17 +315,17 @@ int main(int argc, char** argv) {
         c.position()[3] = bad_value(k, nominal[3], 10.0);
         c.velocity()[3] = bad_value(k, 0.0, 0.0);
         if (k == Kind::kStale || k == Kind::kFuture) c.position()[3] = nominal[3] + 0.5;  // a jump
-        if (use("control/joint_command")) {
+        if (use("control/joint_command", k)) {
           joint_command.publish(c);
           ++sent["control/joint_command"][name_of(k)];
         }
-        if (use("device/command")) {
+        if (use("device/command", k)) {
           device_command.publish(c);
           ++sent["device/command"][name_of(k)];
         }
       }
       // sensors: observer, mpc_stabilizer, local_stabilizer_ik
-      if (use("sensors") && k != Kind::kWrongSize) {
+      if (use("sensors", k) && k != Kind::kWrongSize) {
         msg::SensorState s{};
         s.tick(t);
         s.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -328,7 +341,7 @@ int main(int argc, char** argv) {
         ++sent["sensors"][name_of(k)];
       }
       // estimate: mpc_stabilizer, local_stabilizer_ik
-      if (use("estimate") && k != Kind::kWrongSize) {
+      if (use("estimate", k) && k != Kind::kWrongSize) {
         msg::InclinationEstimate e{};
         e.tick(t);
         e.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -341,7 +354,7 @@ int main(int argc, char** argv) {
         ++sent["estimate"][name_of(k)];
       }
       // plan: observer, mpc_stabilizer, local_stabilizer_ik, recorder
-      if (use("plan")) {
+      if (use("plan", k)) {
         msg::WalkingPlan p{};
         p.tick(t);
         p.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -361,7 +374,7 @@ int main(int argc, char** argv) {
         ++sent["plan"][name_of(k)];
       }
       // control/modification: planner (re-anchoring), mpc_stabilizer, observer
-      if (use("control/modification") && k != Kind::kWrongSize) {
+      if (use("control/modification", k) && k != Kind::kWrongSize) {
         msg::ExecutedModification m{};
         m.tick(t);
         m.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -374,7 +387,7 @@ int main(int argc, char** argv) {
         ++sent["control/modification"][name_of(k)];
       }
       // stabilizer: local_stabilizer_ik
-      if (use("stabilizer")) {
+      if (use("stabilizer", k)) {
         msg::StabilizerOutput o{};
         o.tick(t);
         o.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -389,7 +402,7 @@ int main(int argc, char** argv) {
         ++sent["stabilizer"][name_of(k)];
       }
       // user/command: planner
-      if (use("user/command")) {
+      if (use("user/command", k)) {
         msg::UserCommand u{};
         u.tick(t);
         u.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -403,7 +416,7 @@ int main(int argc, char** argv) {
         ++sent["user/command"][name_of(k)];
       }
       // sim/push: the simulator
-      if (use("sim/push") && k != Kind::kWrongSize) {
+      if (use("sim/push", k) && k != Kind::kWrongSize) {
         msg::PushCommand p{};
         p.tick(t);
         p.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -416,7 +429,7 @@ int main(int argc, char** argv) {
         ++sent["sim/push"][name_of(k)];
       }
       // sim/control: the simulator (bad enums; never a valid RESET or SHUTDOWN)
-      if (use("sim/control") &&
+      if (use("sim/control", k) &&
           (k == Kind::kOutOfLimit || k == Kind::kStale || k == Kind::kFuture)) {
         msg::SimControl s{};
         s.tick(t);
@@ -427,7 +440,7 @@ int main(int argc, char** argv) {
         ++sent["sim/control"][name_of(k)];
       }
       // sim/truth: the scenario player and the recorder (tests and metrics only)
-      if (use("sim/truth") && k != Kind::kWrongSize) {
+      if (use("sim/truth", k) && k != Kind::kWrongSize) {
         msg::GroundTruth g{};
         g.tick(t);
         g.stamp_ns(static_cast<int64_t>(t) * 1000000);
@@ -435,7 +448,7 @@ int main(int argc, char** argv) {
         ++sent["sim/truth"][name_of(k)];
       }
       // health: monitors only; under a name no component has
-      if (use("health")) {
+      if (use("health", k)) {
         msg::Health h{};
         h.component_name("bad_input_rogue");
         h.tick(t);
@@ -462,7 +475,12 @@ int main(int argc, char** argv) {
   };
   const Expectation expectations[] = {
       {"device/state", "lola_hal",
-       "samples_rejected+samples_duplicate"},  // a tick seen is dropped unread
+       "samples_rejected+samples_duplicate+samples_stray"},  // a tick seen is dropped unread
+      // sensors (the rogue_graph sends only stale and future ticks there: README): every
+      // consumer refuses a tick that does not continue the hal's stream.
+      {"sensors", "lola_local_stabilizer_ik", "samples_stray"},
+      {"sensors", "lola_observer", "samples_stray"},
+      {"sensors", "lola_mpc_stabilizer", "samples_stray"},
       {"control/joint_command", "lola_hal", "commands_rejected"},
       {"device/command", "lola_sim", "commands_rejected+commands_stale"},
       {"plan", "lola_observer", "plans_refused"},

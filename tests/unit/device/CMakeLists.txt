@@ -3,3 +3,8 @@ target_link_libraries(command_check_test PRIVATE lola_device GTest::gtest GTest:
 target_compile_definitions(command_check_test PRIVATE LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lola_target_warnings(command_check_test)
 gtest_discover_tests(command_check_test PROPERTIES LABELS unit TIMEOUT 30)
+
+add_executable(tick_sequence_test tick_sequence_test.cpp)
+target_link_libraries(tick_sequence_test PRIVATE lola_device GTest::gtest GTest::gtest_main)
+lola_target_warnings(tick_sequence_test)
+gtest_discover_tests(tick_sequence_test PROPERTIES LABELS unit TIMEOUT 30)
