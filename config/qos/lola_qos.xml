@@ -6,7 +6,13 @@
   - participant lease 2 s, announcements every 0.5 s, the same in every process: the 20 s
     default hides a killed peer for 20 s; a lease shorter than the announcement flaps.
   - data-sharing OFF everywhere: a dead data-sharing reader can block a writer, and its
-    segment files outlive a SIGKILL. Shared-memory *transport* stays on (builtin).
+    segment files outlive a SIGKILL.
+  - UDPv4 only by default, no shared-memory transport (`--transport shm` picks it): in the
+    fault suite a SIGKILLed reader's shared-memory port stalled its writers for ~1 s when the
+    respawned process took the port over (observer killed: a 1 s gap in joint commands and a
+    fall, 2 of 10), a restarted process could lose its data for good (eProsima/Fast-DDS#4728,
+    fixed after 2.9), and on this VM UDP costs less CPU (133 % vs 150 % for the realtime
+    graph) with a shorter tail (bus probe p99 203 us vs 622 us). README "Numbers".
   - deadline on writer AND reader: a reader-only deadline never matches the default
     (infinite) writer deadline.
   - liveliness AUTOMATIC with a 1 s lease on the streams, so a SIGKILLed writer is noticed
@@ -25,20 +31,8 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- Default participant: builtin transports (SHM between processes of one host, UDPv4). -->
+    <!-- Default participant: UDPv4 only (no shared memory; header comment). -->
     <participant profile_name="lola.participant" is_default_profile="true">
-      <rtps>
-        <builtin>
-          <discovery_config>
-            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
-          </discovery_config>
-        </builtin>
-      </rtps>
-    </participant>
-
-    <!-- UDPv4 only (no SHM): what crosses hosts; the bus probe measures both. -->
-    <participant profile_name="lola.participant.udp">
       <rtps>
         <builtin>
           <discovery_config>
@@ -50,6 +44,19 @@
           <transport_id>lola.udpv4</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Builtin transports: shared memory between processes of one host, UDPv4 otherwise
+         (`--transport shm`; the bus probe measures both). -->
+    <participant profile_name="lola.participant.shm">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 

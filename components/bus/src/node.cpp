@@ -217,8 +217,8 @@ NodeMain::NodeMain(std::string name, std::string summary)
            &options_.qos_file);
   cli_.add("--log-level", "LEVEL", "error, warn, info or debug (default info)",
            &options_.log_level);
-  cli_.add("--transport", "shm|udp",
-           "shm: shared memory between local processes, UDP otherwise (default); udp: UDP only",
+  cli_.add("--transport", "udp|shm",
+           "udp: UDP only (default); shm: shared memory between local processes, UDP otherwise",
            &transport_);
   cli_.add("--rt-priority", "N",
            "SCHED_FIFO priority 1-99 for the realtime loop (default 0: normal scheduling)",
@@ -263,10 +263,10 @@ int NodeMain::parse_command_line(int argc, char** argv) {
     std::cerr << name_ << ": --domain: " << options_.domain_id << " is not in [0, 232]\n";
     return 2;
   }
-  if (transport_ == "udp") {
-    options_.participant_profile = topics::kParticipantUdp;
-  } else if (transport_ != "shm") {
-    std::cerr << name_ << ": --transport: '" << transport_ << "' is not one of shm, udp\n";
+  if (transport_ == "shm") {
+    options_.participant_profile = topics::kParticipantShm;
+  } else if (transport_ != "udp") {
+    std::cerr << name_ << ": --transport: '" << transport_ << "' is not one of udp, shm\n";
     return 2;
   }
   if (options_.rt_priority < 0 || options_.rt_priority > 99) {

@@ -141,7 +141,7 @@ void check_qos_profile_file(const std::string& path) {
   // Every profile a topic of topics.hpp or a node asks for by name.
   std::vector<std::pair<std::string, std::string>> required{
       {"participant", profiles::kParticipant},
-      {"participant", profiles::kParticipantUdp},
+      {"participant", profiles::kParticipantShm},
       {"data_reader", profiles::kStreamLatest},
       {"data_writer", profiles::kBestEffort},
       {"data_reader", profiles::kBestEffort}};

@@ -64,10 +64,13 @@ TEST(QosProfile, UserCommandsAreKeptForLateJoiners) {
   EXPECT_EQ(qos.reliability().kind, RELIABLE_RELIABILITY_QOS);
 }
 
-TEST(QosProfile, UdpParticipantHasNoBuiltinTransports) {
-  auto p = lola::bus::test::make_participant(105, "udp", profiles::kParticipantUdp);
-  EXPECT_FALSE(p->dds()->get_qos().transport().use_builtin_transports);
-  EXPECT_EQ(p->dds()->get_qos().transport().user_transports.size(), 1u);
+TEST(QosProfile, DefaultParticipantIsUdpOnlyAndTheShmOneHasTheBuiltinTransports) {
+  auto udp = lola::bus::test::make_participant(105, "udp", profiles::kParticipant);
+  EXPECT_FALSE(udp->dds()->get_qos().transport().use_builtin_transports);
+  EXPECT_EQ(udp->dds()->get_qos().transport().user_transports.size(), 1u);
+  auto shm = lola::bus::test::make_participant(105, "shm", profiles::kParticipantShm);
+  EXPECT_TRUE(shm->dds()->get_qos().transport().use_builtin_transports);
+  EXPECT_EQ(shm->dds()->get_qos().transport().user_transports.size(), 0u);
 }
 
 TEST(QosProfile, UnknownProfileIsAnErrorNamingIt) {

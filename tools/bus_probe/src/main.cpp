@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
     lola::log::error(e.what());
     return 2;
   }
-  node.set_participant_profile(config.transport == "udp" ? lola::bus::profiles::kParticipantUdp
+  node.set_participant_profile(config.transport == "shm" ? lola::bus::profiles::kParticipantShm
                                                          : lola::bus::profiles::kParticipant);
   return node.run([&](NodeContext& ctx) {
     return config.role == "pong" ? run_pong(ctx, config) : run_ping(ctx, config);

@@ -146,7 +146,7 @@ class NodeMain {
   int run(const std::function<int(NodeContext&)>& body);
 
  private:
-  std::string transport_ = "shm";  // --transport shm|udp
+  std::string transport_ = "udp";  // --transport udp|shm (config/qos/lola_qos.xml says why)
   std::string* time_mode_ = nullptr;  // add_time_mode_flags()
   bool lockstep_ = false, realtime_ = false;
   int parse_command_line(int argc, char** argv);

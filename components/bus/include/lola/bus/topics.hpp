@@ -13,8 +13,8 @@ struct TopicSpec {
 };
 
 namespace profiles {
-inline constexpr const char* kParticipant = "lola.participant";         // SHM + UDPv4
-inline constexpr const char* kParticipantUdp = "lola.participant.udp";  // UDPv4 only
+inline constexpr const char* kParticipant = "lola.participant";         // UDPv4 only (default)
+inline constexpr const char* kParticipantShm = "lola.participant.shm";  // SHM + UDPv4
 inline constexpr const char* kStream = "lola.stream";               // 1 kHz, RELIABLE, KEEP_LAST 8
 inline constexpr const char* kStreamLatest = "lola.stream.latest";  // reader: newest only
 inline constexpr const char* kBestEffort = "lola.best_effort";
