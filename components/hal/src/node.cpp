@@ -140,10 +140,8 @@ class HalNode {
     // reordered or replayed sample); a new count that keeps going is a restarted device.
     switch (ticks_.offer(raw_.tick)) {
       case device::TickSequence::Verdict::kStray: {
-        const int64_t n = samples_stray_.fetch_add(1) + 1;
-        if (log::worth_logging(n))
-          log::warn("refused device/state of tick ", raw_.tick, ": the device's last tick is ",
-                    ticks_.last(), " (", n, " stray so far)");
+        log::warn_counted(samples_stray_, "refused device/state of tick ", raw_.tick,
+                          ": the device's last tick is ", ticks_.last());
         snprintf(last_problem_.data(), last_problem_.size(),
                  "refused device/state: tick %llu does not follow %llu",
                  static_cast<unsigned long long>(raw_.tick),

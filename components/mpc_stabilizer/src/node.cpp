@@ -179,13 +179,9 @@ class MpcStabilizerNode {
     // A tick that does not continue the hal's count is refused (tick_sequence.hpp); a new
     // count that keeps going is a restarted device: solve from scratch.
     switch (ticks_.offer(tick)) {
-      case device::TickSequence::Verdict::kStray: {
-        const int64_t n = samples_stray_.fetch_add(1) + 1;
-        if (log::worth_logging(n))
-          log::warn("refused sensors of tick ", tick, ": the last tick is ", ticks_.last(), " (",
-                    n, " stray so far)");
-        return;
-      }
+      case device::TickSequence::Verdict::kStray:
+        return log::warn_counted(samples_stray_, "refused sensors of tick ", tick,
+                                 ": the last tick is ", ticks_.last());
       case device::TickSequence::Verdict::kRestart:
         log::warn("sensor tick went back to ", tick, ": device restarted, solving afresh");
         solved_once_ = false;

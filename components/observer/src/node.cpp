@@ -167,13 +167,9 @@ class ObserverNode {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
     // A tick that does not continue the hal's count: refused, not a restart (tick_sequence.hpp).
-    if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray) {
-      const int64_t n = samples_stray_.fetch_add(1) + 1;
-      if (log::worth_logging(n))
-        log::warn("refused sensors of tick ", m.tick(), ": the last tick is ", ticks_.last(), " (",
-                  n, " stray so far)");
-      return;
-    }
+    if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray)
+      return log::warn_counted(samples_stray_, "refused sensors of tick ", m.tick(),
+                               ": the last tick is ", ticks_.last());
     last_sample_ns_ = begin_ns;
     const uint64_t tick = m.tick();
     if (published_ && tick == last_tick_ && stepped_last_) {

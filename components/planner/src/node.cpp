@@ -249,10 +249,8 @@ class PlannerNode {
   /// sample): counted and refused. A new count that keeps going is a restarted device.
   bool is_stray(uint64_t tick) {
     if (ticks_seen_.offer(tick) != device::TickSequence::Verdict::kStray) return false;
-    const int64_t n = ticks_stray_.fetch_add(1) + 1;
-    if (log::worth_logging(n))
-      log::warn("refused tick ", tick, " on ", config_.tick_topic, ": the device's last tick is ",
-                ticks_seen_.last(), " (", n, " stray so far)");
+    log::warn_counted(ticks_stray_, "refused tick ", tick, " on ", config_.tick_topic,
+                      ": the device's last tick is ", ticks_seen_.last());
     return true;
   }
 

@@ -4,6 +4,7 @@
 // person reads goes to stderr, one line per call, so compose can prefix and store it.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <sstream>
@@ -48,6 +49,13 @@ void error(const Args&... args) {
 template <class... Args>
 void warn(const Args&... args) {
   if (level() >= Level::kWarn) write(Level::kWarn, detail::concat(args...));
+}
+/// Counts one more occurrence in `counter` and warns with `args` and the count when it is
+/// worth_logging(): for refused input, which may come in floods.
+template <class... Args>
+void warn_counted(std::atomic<int64_t>& counter, const Args&... args) {
+  const int64_t n = counter.fetch_add(1) + 1;
+  if (worth_logging(n)) warn(args..., " (", n, " so far)");
 }
 template <class... Args>
 void info(const Args&... args) {
