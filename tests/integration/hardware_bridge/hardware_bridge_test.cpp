@@ -306,16 +306,19 @@ TEST(HardwareBridge, AKilledBridgeIsRespawnedAndTheLoopResumes) {
   } else {
     EXPECT_FALSE(damp) << "a damp after only " << without_commands << " ticks";
   }
-  // The hal saw the device data stop and forwarded nothing: its state when the new bridge
-  // came up was stale (from the kill, 20 ms after the last sample, or earlier on a loaded
-  // machine); then it was OK again.
-  const LogLine* hal_state = nullptr;
-  for (const LogLine& l : hal)
-    if (l.t_s <= ready->t_s && l.text.find("health: ") != std::string::npos) hal_state = &l;
+  // The hal saw the device data stop and forwarded nothing: its first state change after the
+  // kill is stale (20 ms after the last sample), and it is OK again once the new bridge's
+  // data flows. (That can be before compose logs the new bridge's READY line: over UDP the
+  // hal was OK again in the same millisecond, so the state at READY proves nothing.)
+  const LogLine* hal_state = first_after(hal, killed->t_s, "health: ");
   ASSERT_TRUE(hal_state) << lola::test::read_file(run_dir + "/hal.log").value_or("");
   EXPECT_NE(hal_state->text.find("health: stale (no fresh device/state"), std::string::npos)
-      << "the hal's state when the new bridge was ready: " << hal_state->text;
-  EXPECT_TRUE(first_after(hal, hal_state->t_s, "health: ok")) << "the hal did not recover";
+      << "the hal's first state after the kill: " << hal_state->text;
+  const LogLine* hal_ok = first_after(hal, hal_state->t_s, "health: ok");
+  EXPECT_TRUE(hal_ok) << "the hal did not recover";
+  if (hal_ok) {
+    EXPECT_GE(hal_ok->t_s, respawned->t_s) << "OK again before the new bridge started";
+  }
   const lola::test::Json m = metrics_of(out.path() + "/hw");
   std::cout << "[ figures  ] bridge killed at " << killed->text.substr(0, 12) << ": respawned after "
             << respawned->t_s - killed->t_s << " s, ready after " << ready->t_s - killed->t_s
