@@ -49,6 +49,7 @@
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
+#include "lola/device/sensor_state_check.hpp"
 #include "lola/device/tick_sequence.hpp"
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
 #include "lola/local_stabilizer_ik/stabilizer_messages.hpp"
@@ -283,6 +284,9 @@ class LocalStabilizerIkNode {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
     // A tick that does not continue the hal's count: refused, not a restart (tick_sequence.hpp).
+    if (const char* problem = device::sensor_state_problem(m))
+      return log::warn_counted(samples_invalid_, "refused sensors of tick ", m.tick(), ": ",
+                               problem);
     if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray)
       return log::warn_counted(samples_stray_, "refused sensors of tick ", m.tick(),
                                ": the last tick is ", ticks_.last());

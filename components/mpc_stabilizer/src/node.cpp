@@ -26,6 +26,7 @@
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
+#include "lola/device/sensor_state_check.hpp"
 #include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
@@ -50,6 +51,7 @@ class MpcStabilizerNode {
         output_(ctx.participant(), bus::topics::kStabilizer),
         solves_(ctx.health().counter("solves")),
         samples_stray_(ctx.health().counter("samples_stray")),
+        samples_invalid_(ctx.health().counter("samples_invalid")),
         solve_us_max_(ctx.health().counter("solve_us_max")),
         samples_without_plan_(ctx.health().counter("samples_without_plan")),
         plans_refused_(ctx.health().counter("plans_refused")),
@@ -176,6 +178,8 @@ class MpcStabilizerNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const uint64_t tick = m.tick();
+    if (const char* problem = device::sensor_state_problem(m))
+      return log::warn_counted(samples_invalid_, "refused sensors of tick ", tick, ": ", problem);
     // A tick that does not continue the hal's count is refused (tick_sequence.hpp); a new
     // count that keeps going is a restarted device: solve from scratch.
     switch (ticks_.offer(tick)) {
@@ -294,6 +298,7 @@ class MpcStabilizerNode {
   bus::Writer<lola_msgs::msg::StabilizerOutputPubSubType> output_;
   std::atomic<int64_t>& solves_;
   std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
+  std::atomic<int64_t>& samples_invalid_;  // sensors samples sensor_state_problem() refused
   device::TickSequence ticks_;
   std::atomic<int64_t>& solve_us_max_;
   std::atomic<int64_t>& samples_without_plan_;

@@ -24,6 +24,7 @@
 
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
+#include "lola/device/sensor_state_check.hpp"
 #include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
@@ -71,6 +72,7 @@ class ObserverNode {
         estimates_published_(ctx.health().counter("estimates_published")),
         estimates_invalid_(ctx.health().counter("estimates_invalid")),
         samples_stray_(ctx.health().counter("samples_stray")),
+        samples_invalid_(ctx.health().counter("samples_invalid")),
         samples_without_plan_(ctx.health().counter("samples_without_plan")),
         restarts_(ctx.health().counter("filter_restarts")),
         non_finite_inputs_(ctx.health().counter("non_finite_inputs")),
@@ -167,6 +169,9 @@ class ObserverNode {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
     // A tick that does not continue the hal's count: refused, not a restart (tick_sequence.hpp).
+    if (const char* problem = device::sensor_state_problem(m))
+      return log::warn_counted(samples_invalid_, "refused sensors of tick ", m.tick(), ": ",
+                               problem);
     if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray)
       return log::warn_counted(samples_stray_, "refused sensors of tick ", m.tick(),
                                ": the last tick is ", ticks_.last());
@@ -281,6 +286,7 @@ class ObserverNode {
   std::atomic<int64_t>& estimates_published_;
   std::atomic<int64_t>& estimates_invalid_;
   std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
+  std::atomic<int64_t>& samples_invalid_;  // sensors samples sensor_state_problem() refused
   device::TickSequence ticks_;
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& restarts_;

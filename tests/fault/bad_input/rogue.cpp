@@ -476,11 +476,11 @@ int main(int argc, char** argv) {
   const Expectation expectations[] = {
       {"device/state", "lola_hal",
        "samples_rejected+samples_duplicate+samples_stray"},  // a tick seen is dropped unread
-      // sensors (the rogue_graph sends only stale and future ticks there: README): every
-      // consumer refuses a tick that does not continue the hal's stream.
-      {"sensors", "lola_local_stabilizer_ik", "samples_stray"},
-      {"sensors", "lola_observer", "samples_stray"},
-      {"sensors", "lola_mpc_stabilizer", "samples_stray"},
+      // sensors: every consumer refuses bad content and a tick that does not continue the
+      // hal's stream.
+      {"sensors", "lola_local_stabilizer_ik", "samples_invalid+samples_stray"},
+      {"sensors", "lola_observer", "samples_invalid+samples_stray"},
+      {"sensors", "lola_mpc_stabilizer", "samples_invalid+samples_stray"},
       {"control/joint_command", "lola_hal", "commands_rejected"},
       {"device/command", "lola_sim", "commands_rejected+commands_stale"},
       {"plan", "lola_observer", "plans_refused"},

@@ -23,12 +23,9 @@ import tempfile
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
-# Every topic with every kind of malformed sample, except sensors: there only stale and future
-# ticks (refused by tick, lola/device/tick_sequence.hpp); a sensors sample of the current tick
-# with bad content is not checked by every consumer (README, open).
+# Every topic with every kind of malformed sample.
 TOPICS = ("device/state,control/joint_command,device/command,plan,user/command,sim/push,health,"
-          "estimate,stabilizer,control/modification,sim/truth,sim/control,"
-          "sensors:stale_tick+future_tick")
+          "estimate,stabilizer,control/modification,sim/truth,sim/control,sensors")
 KINDS = "nan,inf,wrong_size,stale_tick,future_tick,out_of_limit"
 MIN_TOUCHDOWNS = 8  # 11 in an undisturbed run (0.8 s steps from t = 0.8 s)
 

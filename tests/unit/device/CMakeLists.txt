@@ -8,3 +8,8 @@ add_executable(tick_sequence_test tick_sequence_test.cpp)
 target_link_libraries(tick_sequence_test PRIVATE lola_device GTest::gtest GTest::gtest_main)
 lola_target_warnings(tick_sequence_test)
 gtest_discover_tests(tick_sequence_test PROPERTIES LABELS unit TIMEOUT 30)
+
+add_executable(sensor_state_check_test sensor_state_check_test.cpp)
+target_link_libraries(sensor_state_check_test PRIVATE lola_device GTest::gtest GTest::gtest_main)
+lola_target_warnings(sensor_state_check_test)
+gtest_discover_tests(sensor_state_check_test PROPERTIES LABELS unit TIMEOUT 30)

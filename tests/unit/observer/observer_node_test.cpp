@@ -107,6 +107,7 @@ TEST(ObserverNode, OneEstimatePerSensorSampleOnTheBus) {
             lola_msgs::msg::SensorState_Constants::VALID_FOOT_LEFT |
             lola_msgs::msg::SensorState_Constants::VALID_FOOT_RIGHT);
     s.inclination() = {0.0, lean_about_y};
+    s.imu_orientation() = {std::cos(lean_about_y / 2), 0.0, std::sin(lean_about_y / 2), 0.0};
     for (int f = 0; f < 2; ++f)
       s.foot_wrench()[f].force() = {0.0, 0.0, 0.5 * weight};
     s.total_normal_force(weight);
@@ -152,32 +153,36 @@ TEST(ObserverNode, OneEstimatePerSensorSampleOnTheBus) {
     }
   EXPECT_GT(e.covariance_x()[6], 0.0);  // P(phi, phi)
 
-  // A non-finite sample: an invalid estimate for its tick, counted; then valid again.
+  // A non-finite sample (not the hal's: it publishes checked values only) is refused and
+  // counted, before its tick counts: the hal's own sample of that tick, after it, is
+  // estimated as usual, and the filter goes on without a restart.
   auto nan = sample(201, 0.004);
   nan.inclination()[1] = std::numeric_limits<double>::quiet_NaN();
   sensors.publish(nan);
+  sensors.publish(sample(201, 0.004));
   ASSERT_EQ(estimates.wait_for_tick(201, 5s, e), WaitResult::kSample);
-  EXPECT_FALSE(e.valid());
-  for (int k = 0; k < 5; ++k)
-    EXPECT_TRUE(std::isfinite(e.state_x()[k]) && std::isfinite(e.state_y()[k]));
+  EXPECT_EQ(e.tick(), 201u);
+  EXPECT_TRUE(e.valid());
   for (uint64_t tick = 202; tick <= 300; ++tick) {
     sensors.publish(sample(tick, 0.004));
     ASSERT_EQ(estimates.wait_for_tick(tick, 5s, e), WaitResult::kSample);
   }
   EXPECT_TRUE(e.valid());
-  int64_t non_finite = -1, published = -1;
+  int64_t invalid = -1, restarts = 0, published = -1;  // a counter at 0 is not sent
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while ((non_finite < 1 || published < 300) && std::chrono::steady_clock::now() < deadline) {
+  while ((invalid < 1 || published < 300) && std::chrono::steady_clock::now() < deadline) {
     health.wait(50ms);
     health.take_each([&](const lola_msgs::msg::Health& h) {
       if (h.component_name().to_string() != "lola_observer") return;
       for (const auto& c : h.counters()) {
-        if (c.name().to_string() == "non_finite_inputs") non_finite = c.value();
+        if (c.name().to_string() == "samples_invalid") invalid = c.value();
+        if (c.name().to_string() == "filter_restarts") restarts = c.value();
         if (c.name().to_string() == "estimates_published") published = c.value();
       }
     });
   }
-  EXPECT_EQ(non_finite, 1);
+  EXPECT_EQ(invalid, 1);
+  EXPECT_EQ(restarts, 0);
   EXPECT_GE(published, 300);
   observer.send_signal(SIGTERM);
   const auto status = observer.wait(10s);
