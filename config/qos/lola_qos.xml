@@ -12,7 +12,8 @@
     respawned process took the port over (observer killed: a 1 s gap in joint commands and a
     fall, 2 of 10), a restarted process could lose its data for good (eProsima/Fast-DDS#4728,
     fixed after 2.9), and on this VM UDP costs less CPU (133 % vs 150 % for the realtime
-    graph) with a shorter tail (bus probe p99 203 us vs 622 us). README "Numbers".
+    graph). The bus round trip is about the same (idle probe: SHM p50 97 / p99 141 us, UDP
+    104 / 187 us). README "Numbers".
   - deadline on writer AND reader: a reader-only deadline never matches the default
     (infinite) writer deadline.
   - liveliness AUTOMATIC with a 1 s lease on the streams, so a SIGKILLed writer is noticed
