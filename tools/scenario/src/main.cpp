@@ -229,8 +229,20 @@ class ScenarioPlayer {
         lola::log::error("sim/truth stopped at tick ", tick);
         break;
       }
+      uint64_t newest = t.tick();
       consume(t, t0, end, log, tick);
-      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) { consume(m, t0, end, log, tick); });
+      truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) {
+        newest = std::max(newest, static_cast<uint64_t>(m.tick()));
+        consume(m, t0, end, log, tick);
+      });
+      if (newest > end && tick < end) {
+        // The truth went past the end while this player lagged and its history dropped the
+        // rest: nothing up to the end will come (waiting again returned the same samples
+        // forever). The metrics cover the ticks that came (`ticks`, `samples_missed`).
+        lola::log::warn("sim/truth is at tick ", newest, ", past the end (", end, "), the player at ",
+                        tick, ": ", end - tick, " ticks never received");
+        break;
+      }
       if (metrics_.fell() && stop_after_fall == UINT64_MAX) stop_after_fall = tick + 500;  // 0.5 s more, then stop
       if (tick >= next_progress) {
         const double sim_s = static_cast<double>(tick - t0) * kTickS;
