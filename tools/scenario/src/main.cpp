@@ -219,6 +219,7 @@ class ScenarioPlayer {
     uint64_t stop_after_fall = UINT64_MAX;
     uint64_t next_progress = t0;
     uint64_t tick = t0;
+    int64_t last_progress_ns = wall_start;
     while (tick < end && tick < stop_after_fall) {
       const auto r = truth_.wait_for_tick(tick + 1, 30s, t);
       if (r == lola::bus::WaitResult::kShutdown) {
@@ -230,15 +231,20 @@ class ScenarioPlayer {
         break;
       }
       uint64_t newest = t.tick();
+      const uint64_t before = tick;
       consume(t, t0, end, log, tick);
       truth_.take_each([&](const lola_msgs::msg::GroundTruth& m) {
         newest = std::max(newest, static_cast<uint64_t>(m.tick()));
         consume(m, t0, end, log, tick);
       });
-      if (newest > end && tick < end) {
-        // The truth went past the end while this player lagged and its history dropped the
-        // rest: nothing up to the end will come (waiting again returned the same samples
-        // forever). The metrics cover the ticks that came (`ticks`, `samples_missed`).
+      if (tick != before || newest <= end) {
+        last_progress_ns = lola::bus::monotonic_ns();
+      } else if (lola::bus::monotonic_ns() - last_progress_ns > 2'000'000'000) {
+        // Only samples past the end for 2 s: the truth went past it while this player lagged
+        // and its history dropped the rest, so nothing up to the end will come (waiting again
+        // returned the same samples forever). One stray future sample (a second writer) is
+        // not that: the simulator's own samples keep the count moving. The metrics cover the
+        // ticks that came (`ticks`, `samples_missed`).
         lola::log::warn("sim/truth is at tick ", newest, ", past the end (", end, "), the player at ",
                         tick, ": ", end - tick, " ticks never received");
         break;
