@@ -283,7 +283,9 @@ class LocalStabilizerIkNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
-    // A tick that does not continue the hal's count: refused, not a restart (tick_sequence.hpp).
+    // Bad content, then a tick that does not continue the hal's count: refused, not taken
+    // (sensor_state_check.hpp, tick_sequence.hpp); content first, so a refused sample of the
+    // current tick does not make the hal's own one look like a duplicate.
     if (const char* problem = device::sensor_state_problem(m))
       return log::warn_counted(samples_invalid_, "refused sensors of tick ", m.tick(), ": ",
                                problem);
