@@ -178,15 +178,23 @@ class SimulatorNode {
       return bus::WaitResult::kSample;
     }
     for (;;) {
-      while (commands_->take_one(command_msg_)) {
-        if (command_msg_.tick() < next) {  // its tick has passed: dropped, counted
+      // Every command that has arrived, the newest in the window kept: two answers to one
+      // state (the hal's hold while no controller answered yet, then the controller's) apply
+      // the later one, as the UDP path does with the frames it reads at once.
+      bool found = false;
+      while (commands_->take_one(incoming_msg_)) {
+        if (incoming_msg_.tick() < next) {  // its tick has passed: dropped, counted
           stale_.fetch_add(1);
           continue;
         }
-        if (command_msg_.tick() > last) {
-          consider(command_msg_, next);  // refused ("from the future") and counted
+        if (incoming_msg_.tick() > last) {
+          consider(incoming_msg_, next);  // refused ("from the future") and counted
           continue;
         }
+        command_msg_ = incoming_msg_;
+        found = true;
+      }
+      if (found) {
         last_returned_ = command_msg_;
         have_last_returned_ = true;
         return bus::WaitResult::kSample;
@@ -501,6 +509,7 @@ class SimulatorNode {
   lola_msgs::msg::DeviceState state_msg_{};
   lola_msgs::msg::GroundTruth truth_msg_{};
   lola_msgs::msg::JointCommand command_msg_{};
+  lola_msgs::msg::JointCommand incoming_msg_{};  // wait_for_command_sample: a sample being read
   device::JointSetpoints incoming_;
   device::JointSetpoints applied_;
   DriveMode drive_mode_ = DriveMode::kPosition;

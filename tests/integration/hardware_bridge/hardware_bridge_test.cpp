@@ -4,18 +4,17 @@
 // scenario on the simulator's DDS device topics; a bridge killed mid-run is respawned and the
 // loop resumes, the robot holding (then damping) and the hal forwarding nothing meanwhile.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <yaml-cpp/yaml.h>
 
-#include <signal.h>
-
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
-#include <sstream>
-#include <cmath>
 #include <iostream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,7 +37,8 @@ std::string dump(const YAML::Node& n) {
 
 std::vector<std::string> strings(const YAML::Node& seq) {
   std::vector<std::string> out;
-  for (const auto& item : seq) out.push_back(item.as<std::string>());
+  for (const auto& item : seq)
+    out.push_back(item.as<std::string>());
   return out;
 }
 
@@ -57,8 +57,10 @@ TEST(HardwareGraph, OnlyTheDeviceEntriesDifferFromTheSimGraph) {
   // Every component but the device side is the same: executable, args, config files,
   // dependencies, readiness, restart policy.
   std::set<std::string> sim_names, hw_names;
-  for (const auto& c : sim["components"]) sim_names.insert(c.first.as<std::string>());
-  for (const auto& c : hw["components"]) hw_names.insert(c.first.as<std::string>());
+  for (const auto& c : sim["components"])
+    sim_names.insert(c.first.as<std::string>());
+  for (const auto& c : hw["components"])
+    hw_names.insert(c.first.as<std::string>());
   for (const std::string& name : sim_names) {
     ASSERT_TRUE(hw["components"][name]) << name << " is missing from hw.yaml";
     if (name == "sim") continue;
@@ -73,7 +75,8 @@ TEST(HardwareGraph, OnlyTheDeviceEntriesDifferFromTheSimGraph) {
   // The device entry: the same simulator with the same config and flags, plus the link's.
   const YAML::Node s = sim["components"]["sim"], h = hw["components"]["sim"];
   EXPECT_EQ(s["executable"].as<std::string>(), h["executable"].as<std::string>());
-  for (const char* key : {"ready", "restart", "required"}) EXPECT_EQ(dump(s[key]), dump(h[key])) << key;
+  for (const char* key : {"ready", "restart", "required"})
+    EXPECT_EQ(dump(s[key]), dump(h[key])) << key;
   const auto sim_args = strings(s["args"]), hw_args = strings(h["args"]);
   ASSERT_GT(hw_args.size(), sim_args.size());
   EXPECT_TRUE(std::equal(sim_args.begin(), sim_args.end(), hw_args.begin()));
@@ -90,24 +93,43 @@ double max_inclination_deg(const lola::test::Json& m) {
   return std::max(a["x"].as_number(), a["y"].as_number());
 }
 
+/// The warning lines of every component log of the one run under `runs_dir`.
+std::string warnings_of(const std::string& runs_dir) {
+  std::string out;
+  for (const std::string& run : lola::test::list_dir(runs_dir)) {
+    for (const std::string& file : lola::test::list_dir(runs_dir + "/" + run)) {
+      if (file.size() < 4 || file.compare(file.size() - 4, 4, ".log") != 0) continue;
+      std::stringstream in(lola::test::read_file(runs_dir + "/" + run + "/" + file).value_or(""));
+      std::string line;
+      while (std::getline(in, line))
+        if (line.find(" warn: ") != std::string::npos) out += run + "/" + file + ": " + line + "\n";
+    }
+  }
+  return out;
+}
+
 /// Plays `scenario` over the bridge (domain 95) and on the simulator graph (domain 96), in
 /// lockstep, and checks that they agree: fell the same (not at all), max inclination (the
-/// larger of x and y) within 10 %.
+/// larger of x and y) within 10 % (the figure), and, stronger, the same motion: the
+/// wire protocol carries every value as f64 and both device paths apply the newest command
+/// for a tick, so the simulator's truth log is the same to the last digit. (Before, the DDS
+/// path applied the first command for a tick, the hal's hold at tick 1, and the two runs
+/// differed by one command: max inclination 8.1 / 8.7 deg here, 8.1 / 7.0 on CI.)
 void expect_agreement(const std::string& scenario) {
   lola::test::TempDir out("hardware_bridge");
-  const auto hw = lola::test::compose_run(
-      LOLA_SOURCE_DIR, LOLA_BIN_DIR, 95,
-      {"--scenario", scenario, "--device", "hw", "--no-plots", "--out", out.path() + "/hw",
-       "--runs-dir", out.path() + "/runs_hw"},
-      280s);
+  const auto hw =
+      lola::test::compose_run(LOLA_SOURCE_DIR, LOLA_BIN_DIR, 95,
+                              {"--scenario", scenario, "--device", "hw", "--no-plots", "--out",
+                               out.path() + "/hw", "--runs-dir", out.path() + "/runs_hw"},
+                              280s);
   ASSERT_TRUE(hw.status) << hw.out << hw.err;
   ASSERT_TRUE(hw.status->success()) << hw.status->describe() << "\n" << hw.out << hw.err;
   EXPECT_NE(hw.out.find("device hw"), std::string::npos) << hw.out;
-  const auto sim = lola::test::compose_run(
-      LOLA_SOURCE_DIR, LOLA_BIN_DIR, 96,
-      {"--scenario", scenario, "--no-plots", "--out", out.path() + "/sim", "--runs-dir",
-       out.path() + "/runs_sim"},
-      280s);
+  const auto sim =
+      lola::test::compose_run(LOLA_SOURCE_DIR, LOLA_BIN_DIR, 96,
+                              {"--scenario", scenario, "--no-plots", "--out", out.path() + "/sim",
+                               "--runs-dir", out.path() + "/runs_sim"},
+                              280s);
   ASSERT_TRUE(sim.status) << sim.out << sim.err;
   ASSERT_TRUE(sim.status->success()) << sim.status->describe() << "\n" << sim.out << sim.err;
 
@@ -118,8 +140,16 @@ void expect_agreement(const std::string& scenario) {
   EXPECT_EQ(m_hw["ticks"].as_int(), m_sim["ticks"].as_int());
   EXPECT_EQ(m_hw["samples_missed"].as_int(), 0);
   const double i_hw = max_inclination_deg(m_hw), i_sim = max_inclination_deg(m_sim);
-  EXPECT_NEAR(i_hw, i_sim, 0.1 * i_sim) << "max inclination over the bridge " << i_hw
-                                        << " deg, on the simulator " << i_sim << " deg";
+  EXPECT_NEAR(i_hw, i_sim, 0.1 * i_sim)
+      << "max inclination over the bridge " << i_hw << " deg, on the simulator " << i_sim << " deg";
+  const auto log_hw = lola::test::read_file(out.path() + "/hw/log.csv");
+  const auto log_sim = lola::test::read_file(out.path() + "/sim/log.csv");
+  ASSERT_TRUE(log_hw && log_sim);
+  EXPECT_TRUE(*log_hw == *log_sim)
+      << "the truth logs of the two device paths differ; the "
+         "warnings of both runs (a lockstep wait that expired "
+         "makes a run differ):\n"
+      << warnings_of(out.path() + "/runs_hw") << warnings_of(out.path() + "/runs_sim");
   std::cout << "[ metrics  ] " << scenario << ": max inclination " << i_hw
             << " deg over the bridge, " << i_sim << " deg on the simulator\n";
 
@@ -154,18 +184,19 @@ std::map<std::string, long long> link_counters(const std::string& log) {
   std::istringstream line(log.substr(at + 15, log.find('\n', at) - at - 15));
   std::string key;
   long long value = 0;
-  while (line >> key >> value) out[key] = value;
+  while (line >> key >> value)
+    out[key] = value;
   return out;
 }
 
 TEST(HardwareBridge, WithOnePercentDroppedAndHalfAPercentCorruptedItStillPasses) {
   lola::test::TempDir out("hardware_bridge");
-  const auto hw = lola::test::compose_run(
-      LOLA_SOURCE_DIR, LOLA_BIN_DIR, 95,
-      {"--scenario", "step_in_place", "--device", "hw", "--link-fault", "drop=0.01",
-       "--link-fault", "corrupt=0.005", "--no-plots", "--out", out.path() + "/hw", "--runs-dir",
-       out.path() + "/runs"},
-      400s);
+  const auto hw =
+      lola::test::compose_run(LOLA_SOURCE_DIR, LOLA_BIN_DIR, 95,
+                              {"--scenario", "step_in_place", "--device", "hw", "--link-fault",
+                               "drop=0.01", "--link-fault", "corrupt=0.005", "--no-plots", "--out",
+                               out.path() + "/hw", "--runs-dir", out.path() + "/runs"},
+                              400s);
   ASSERT_TRUE(hw.status) << hw.out << hw.err;
   ASSERT_TRUE(hw.status->success()) << hw.status->describe() << "\n" << hw.out << hw.err;
   const lola::test::Json m = metrics_of(out.path() + "/hw");
@@ -190,8 +221,7 @@ TEST(HardwareBridge, WithOnePercentDroppedAndHalfAPercentCorruptedItStillPasses)
   EXPECT_NEAR(bridge["states_corrupted"], robot["injected_corrupted"], 2);
   EXPECT_NEAR(bridge["states_lost"], robot["injected_dropped"] + robot["injected_corrupted"], 2);
   EXPECT_NEAR(robot["commands_corrupted"], bridge["injected_corrupted"], 2);
-  EXPECT_NEAR(robot["commands_lost"], bridge["injected_dropped"] + bridge["injected_corrupted"],
-              2);
+  EXPECT_NEAR(robot["commands_lost"], bridge["injected_dropped"] + bridge["injected_corrupted"], 2);
   EXPECT_EQ(bridge["states_duplicated"], 0);
   EXPECT_EQ(robot["commands_duplicated"], 0);
   EXPECT_EQ(robot["commands_rejected"], 0);
@@ -215,7 +245,8 @@ std::vector<LogLine> log_lines(const std::string& path) {
   return out;
 }
 /// The first line at or after `after_s` that contains `what`.
-const LogLine* first_after(const std::vector<LogLine>& lines, double after_s, const std::string& what) {
+const LogLine* first_after(const std::vector<LogLine>& lines, double after_s,
+                           const std::string& what) {
   for (const LogLine& l : lines)
     if (l.t_s >= after_s && l.text.find(what) != std::string::npos) return &l;
   return nullptr;
@@ -320,10 +351,12 @@ TEST(HardwareBridge, AKilledBridgeIsRespawnedAndTheLoopResumes) {
     EXPECT_GE(hal_ok->t_s, respawned->t_s) << "OK again before the new bridge started";
   }
   const lola::test::Json m = metrics_of(out.path() + "/hw");
-  std::cout << "[ figures  ] bridge killed at " << killed->text.substr(0, 12) << ": respawned after "
-            << respawned->t_s - killed->t_s << " s, ready after " << ready->t_s - killed->t_s
-            << " s; the robot held at tick " << tick_of(*hold)
-            << (damp && damp->t_s < resumed->t_s ? ", damped at tick " + std::to_string(tick_of(*damp)) : std::string(", no damp"))
+  std::cout << "[ figures  ] bridge killed at " << killed->text.substr(0, 12)
+            << ": respawned after " << respawned->t_s - killed->t_s << " s, ready after "
+            << ready->t_s - killed->t_s << " s; the robot held at tick " << tick_of(*hold)
+            << (damp && damp->t_s < resumed->t_s
+                    ? ", damped at tick " + std::to_string(tick_of(*damp))
+                    : std::string(", no damp"))
             << ", position control again at tick " << tick_of(*resumed) << " (" << without_commands
             << " ticks without a command); fell " << (m["fell"].as_bool() ? "yes" : "no") << "\n";
 }
