@@ -20,6 +20,7 @@ description: "simulator as the robot over the wire protocol, hardware bridge, ha
 vars:                                    # paths relative to the repository root (the components' cwd)
   mode: --lockstep                       # or --realtime
   rt_priority: "0"                       # SCHED_FIFO priority of the 1 kHz loop (compose run --realtime: 20)
+  rt_priority_estimation: "0"            # SCHED_FIFO priority of observer and mpc_stabilizer (compose run --realtime: 10, below the loop's)
   sim_config: config/lola_sim.yaml     # compose run: the scenario's (seed, terrain, start_paused)
   scenario: config/scenarios/stand.yaml
   out: runs/sim-graph                    # compose run puts its own output directory here
@@ -69,14 +70,14 @@ components:
     required: true
   observer:
     executable: lola_observer
-    args: [--config, "${root}/config/observer.yaml", "${mode}"]
+    args: [--config, "${root}/config/observer.yaml", "${mode}", "--rt-priority=${rt_priority_estimation}"]
     depends_on: [planner]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}
     required: false                      # without it: the hal's phi_m
   mpc:
     executable: lola_mpc_stabilizer
-    args: [--config, "${root}/config/mpc_stabilizer.yaml", "${mode}", --mode, "${stabilizer_mode}", --horizon-s, "${stabilizer_horizon_s}"]
+    args: [--config, "${root}/config/mpc_stabilizer.yaml", "${mode}", --mode, "${stabilizer_mode}", --horizon-s, "${stabilizer_horizon_s}", "--rt-priority=${rt_priority_estimation}"]
     depends_on: [observer]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: on-failure, backoff_s: 0.1, max_retries: 3}

@@ -69,8 +69,11 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     loaded = graph.load(os.path.join(root, "deploy", "graphs", DEVICES[device]),
                         {"scenario": played, "out": out, "sim_config": sim_config, "mode": mode,
                          # realtime: the device loop, hal and controller at SCHED_FIFO (a
-                         # warning, not an error, where the rights are missing)
+                         # warning, not an error, where the rights are missing); observer and
+                         # mpc_stabilizer below them, above everything else: without it the
+                         # MPC cycle's p99 was 3.8-4.6 ms, with it 2.1-2.2 ms (README)
                          "rt_priority": "20" if args.realtime else "0",
+                         "rt_priority_estimation": "10" if args.realtime else "0",
                          "stabilizer_mode": stabilizer_mode,
                          "stabilizer_horizon_s": stabilizer_horizon_s, **link_vars})
     loaded = secure_graph.apply(args, loaded, root)  # --secure (deploy/security/README.md)

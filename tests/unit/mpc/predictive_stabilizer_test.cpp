@@ -1,0 +1,203 @@
+// PredictiveStabilizer, what lola_mpc_stabilizer runs every 20 ms, on a real plan: the
+// planner's stepping in place for the robot model, with config/mpc_stabilizer.yaml. The
+// solver's own guarantees are in mpc_solver_test.cpp; here what the stabilizer adds: the
+// step it modifies and its bounds P (no leg crossing), the modes, the freeze before the
+// touchdown, the reaction's direction, and no allocation per solve.
+#include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "lola/config/config.hpp"
+#include "lola/model/inclination.hpp"
+#include "lola/model/robot_description.hpp"
+#include "lola/mpc_stabilizer/node_config.hpp"
+#include "lola/planner/planner.hpp"
+#include "lola/planner/robot_stance.hpp"
+#include "lola/test/allocation_counter.hpp"
+
+namespace lola::mpc_stabilizer {
+namespace {
+
+struct SteppingInPlace {
+  model::Robot robot = model::load_robot(std::string(LOLA_ROBOT_DIR) + "/lola.urdf",
+                                         std::string(LOLA_ROBOT_DIR) + "/lola.yaml");
+  NodeConfig config = [] {
+    NodeConfig c;
+    config::load_file(std::string(LOLA_SOURCE_DIR) + "/config/mpc_stabilizer.yaml", c);
+    return c;
+  }();
+  pattern::WalkingPattern plan = [this] {
+    planner::Planner p(planner::PlannerConfig{}, planner::nominal_stance(robot));
+    p.start(0);
+    planner::Command c;
+    c.mode = planner::Command::Mode::kStepInPlace;
+    p.command(c, 0);
+    return p.pattern();
+  }();
+  MassSplit masses = mass_split(robot, config.foot_mass_link);
+
+  /// The first step of the plan (its times are plan times: start_tick 0, so ticks = ms).
+  const pattern::Footstep& first_step() const { return plan.footsteps.at(0); }
+  /// The device tick `fraction` of the first step's swing after its liftoff.
+  uint64_t tick_in_swing(double fraction) const {
+    const auto& s = first_step();
+    return static_cast<uint64_t>(
+        std::lround((s.t_liftoff_s + fraction * (s.t_touchdown_s - s.t_liftoff_s)) * 1000.0));
+  }
+  PredictiveStabilizer make(const std::string& mode) const {
+    PredictiveStabilizerConfig c = config.algorithm;
+    c.mode = mode;
+    return PredictiveStabilizer(c, masses);
+  }
+};
+
+/// A state at `tick` leaning `forward` / `left` at the given rates [rad/s] (heading 0).
+StabilizerInput leaning(uint64_t tick, double forward_rate, double left_rate) {
+  StabilizerInput in;
+  in.tick = tick;
+  in.inclination_rate = model::inclination_of_lean(forward_rate, left_rate, 0.0);
+  in.z = {std::nan(""), std::nan("")};  // the static compression
+  return in;
+}
+
+int side_sign(pattern::Foot f) {
+  return f == pattern::Foot::kLeft ? 1 : -1;
+}
+
+TEST(PredictiveStabilizer, ThePlanHasAStepToModify) {
+  const SteppingInPlace s;
+  ASSERT_FALSE(s.plan.footsteps.empty());
+  EXPECT_GT(s.first_step().t_touchdown_s, s.first_step().t_liftoff_s);
+}
+
+TEST(PredictiveStabilizer, OffModifiesNothing) {
+  const SteppingInPlace s;
+  PredictiveStabilizer stabilizer = s.make("off");
+  const StabilizerResult& r = stabilizer.solve(leaning(s.tick_in_swing(0.1), 0.3, 0.3), s.plan);
+  EXPECT_TRUE(r.valid);
+  EXPECT_EQ(r.mode, StabilizerMode::kOff);
+  EXPECT_EQ(r.step_offset, Eigen::Vector2d::Zero());
+  EXPECT_EQ(r.foot_rotation, Eigen::Vector2d::Zero());
+  EXPECT_EQ(r.foot_height, 0.0);
+  for (const auto& u : r.u)
+    EXPECT_TRUE(std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; }));
+}
+
+TEST(PredictiveStabilizer, TheSwingingStepIsTheOneModifiedAndTheResultAppliesLater) {
+  const SteppingInPlace s;
+  PredictiveStabilizer stabilizer = s.make("mpc");
+  const uint64_t tick = s.tick_in_swing(0.1);
+  const StabilizerResult& r = stabilizer.solve(leaning(tick, 0.0, 0.0), s.plan);
+  EXPECT_TRUE(r.has_step);
+  EXPECT_EQ(r.step_index, s.first_step().index);
+  EXPECT_EQ(r.tick, tick);
+  EXPECT_EQ(r.apply_tick, tick + static_cast<uint64_t>(s.config.algorithm.apply_delay_ticks));
+  EXPECT_EQ(r.plan_revision, s.plan.revision);
+}
+
+// A forward push (the upper body leaning forward faster) is answered by a longer step and a
+// CoM acceleration forward at first; a backward one by the opposite; all within the bounds.
+TEST(PredictiveStabilizer, ASagittalPushIsAnsweredInItsDirectionWithinTheBounds) {
+  const SteppingInPlace s;
+  const auto& a = s.config.algorithm;
+  for (const double rate : {0.3, -0.3}) {
+    PredictiveStabilizer stabilizer = s.make("mpc");
+    const StabilizerResult& r = stabilizer.solve(leaning(s.tick_in_swing(0.1), rate, 0.0), s.plan);
+    SCOPED_TRACE("forward lean rate " + std::to_string(rate));
+    EXPECT_GT(r.step_offset.x() * rate, 0.005) << "step offset " << r.step_offset.x() << " m";
+    EXPECT_LE(std::abs(r.step_offset.x()), a.max_step_offset + 1e-12);
+    EXPECT_GT(r.u[0].front() * rate, 0.0) << "u_x(0) " << r.u[0].front();
+    for (const auto& u : r.u)
+      for (const double v : u)
+        EXPECT_LE(std::abs(v), a.solver.u_max + 1e-12);
+    EXPECT_LE(r.stats[0].final_cost, r.stats[0].initial_cost);
+    EXPECT_LE(r.stats[1].final_cost, r.stats[1].initial_cost);
+  }
+}
+
+// Laterally the swing foot steps outward for a push to its own side, and for a push to the
+// stance side moves at most max_step_inward towards the stance foot (the legs never cross).
+TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {
+  const SteppingInPlace s;
+  const auto& a = s.config.algorithm;
+  const int side = side_sign(s.first_step().side);  // +1: the left foot swings
+  for (const double towards_swing_side : {0.4, -0.4}) {
+    PredictiveStabilizer stabilizer = s.make("mpc");
+    const StabilizerResult& r =
+        stabilizer.solve(leaning(s.tick_in_swing(0.1), 0.0, side * towards_swing_side), s.plan);
+    SCOPED_TRACE("lean rate towards the swing side " + std::to_string(towards_swing_side));
+    const double outward = side * r.step_offset.y();
+    EXPECT_LE(outward, a.max_step_offset + 1e-12);
+    EXPECT_GE(outward, -a.max_step_inward - 1e-12);
+    if (towards_swing_side > 0.0)
+      EXPECT_GT(outward, 0.005) << "outward " << outward << " m";
+    else
+      EXPECT_LT(outward, 0.0) << "outward " << outward << " m";
+  }
+}
+
+TEST(PredictiveStabilizer, TheHeuristicStepsWithoutACoMModification) {
+  const SteppingInPlace s;
+  PredictiveStabilizer stabilizer = s.make("heuristic");
+  const StabilizerResult& r = stabilizer.solve(leaning(s.tick_in_swing(0.1), 0.3, 0.0), s.plan);
+  EXPECT_EQ(r.mode, StabilizerMode::kHeuristic);
+  EXPECT_GT(r.step_offset.x(), 0.005);
+  for (const auto& u : r.u)
+    EXPECT_TRUE(std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; }));
+  EXPECT_EQ(r.stats[0].iterations, 0);
+}
+
+// Within freeze_before_touchdown_s of the touchdown the step is not changed any more, however
+// the state changes: the swing foot is about to land where the last solve put it.
+TEST(PredictiveStabilizer, TheStepIsFrozenJustBeforeItsTouchdown) {
+  const SteppingInPlace s;
+  PredictiveStabilizer stabilizer = s.make("mpc");
+  const auto& step = s.first_step();
+  const auto before =
+      static_cast<uint64_t>(std::lround(
+          (step.t_touchdown_s - s.config.algorithm.freeze_before_touchdown_s) * 1000.0)) -
+      20 - static_cast<uint64_t>(s.config.algorithm.apply_delay_ticks);
+  const Eigen::Vector2d planned = stabilizer.solve(leaning(before, 0.3, 0.0), s.plan).step_offset;
+  const StabilizerResult& frozen = stabilizer.solve(leaning(before + 20, -0.5, 0.5), s.plan);
+  ASSERT_TRUE(frozen.has_step);
+  EXPECT_EQ(frozen.step_index, step.index);
+  EXPECT_EQ(frozen.step_offset, planned);
+}
+
+// The next solve of the same step starts from the last solution (eq. (20)), so the same
+// state 20 ms later costs no more than it did after the first solve's iterations started cold.
+TEST(PredictiveStabilizer, TheNextSolveOfTheSameStepStartsWarm) {
+  const SteppingInPlace s;
+  PredictiveStabilizer warm = s.make("mpc");
+  const uint64_t tick = s.tick_in_swing(0.1);
+  warm.solve(leaning(tick, 0.3, 0.2), s.plan);
+  const StabilizerResult& second = warm.solve(leaning(tick + 20, 0.3, 0.2), s.plan);
+  PredictiveStabilizer cold = s.make("mpc");
+  const StabilizerResult& alone = cold.solve(leaning(tick + 20, 0.3, 0.2), s.plan);
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_LE(second.stats[static_cast<std::size_t>(d)].initial_cost,
+              alone.stats[static_cast<std::size_t>(d)].initial_cost)
+        << "direction " << d;
+  }
+}
+
+TEST(PredictiveStabilizer, ASolveAllocatesNothing) {
+  const SteppingInPlace s;
+  PredictiveStabilizer stabilizer = s.make("mpc");
+  const uint64_t first = s.tick_in_swing(0.0);
+  stabilizer.solve(leaning(first, 0.0, 0.0), s.plan);  // the first solve may set things up
+  double sink = 0.0;
+  lola::test::AllocationCounter counter;
+  for (uint64_t tick = first + 20; tick < first + 2000; tick += 20)
+    sink +=
+        stabilizer.solve(leaning(tick, 0.2 * std::sin(tick * 1e-2), 0.1), s.plan).step_offset.x();
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+}  // namespace
+}  // namespace lola::mpc_stabilizer
