@@ -40,6 +40,7 @@
 #include "lola/record/stabilizer_writer.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
+#include "lola_msgs/msg/HealthPubSubTypes.h"
 #include "lola_msgs/msg/SensorStatePubSubTypes.h"
 #include "lola_msgs/msg/StabilizerOutputPubSubTypes.h"
 #include "lola_msgs/msg/WalkingPlanPubSubTypes.h"
@@ -155,6 +156,8 @@ class RecordNode {
         ctx.participant(), bus::topics::kSensors, [this](const SensorState& m) { on_sensors(m); });
     truth_in_ = std::make_unique<bus::CallbackReader<GroundTruthPubSubType>>(
         ctx.participant(), bus::topics::kTruth, [this](const GroundTruth& m) { on_truth(m); });
+    health_in_ = std::make_unique<bus::CallbackReader<HealthPubSubType>>(
+        ctx.participant(), bus::topics::kHealth, [this](const Health& m) { on_health(m); });
     ctx.health().watch("truth", truth_in_->counters());
     ctx.health().watch("sensors", sensors_in_->counters());
     ctx.health().watch("plan", plan_in_->counters());
@@ -194,6 +197,7 @@ class RecordNode {
     not_full_.notify_all();
     // No callback after this; then what they queued, then the rows waiting for their sensors.
     truth_in_.reset();
+    health_in_.reset();
     sensors_in_.reset();
     stabilizer_in_.reset();
     modification_in_.reset();
@@ -238,7 +242,15 @@ class RecordNode {
     TruthPart t;
     from_message(m, t);
     truth_samples_.fetch_add(1);
+    if (m.tick() > truth_tick_max_.load()) truth_tick_max_.store(m.tick());
     push(Event(std::in_place_type<TruthPart>, t));
+  }
+
+  /// The newest device tick any component reports (the simulator's, in practice): how far
+  /// the truth stream has got, for drain().
+  void on_health(const lola_msgs::msg::Health& m) {
+    if (m.tick() > device_tick_.load()) device_tick_.store(m.tick());
+    health_reports_.fetch_add(1);
   }
 
   void on_sensors(const lola_msgs::msg::SensorState& m) {
@@ -317,11 +329,25 @@ class RecordNode {
   /// SIGTERM). A caught-up recorder stops after one window; with the simulator stopped, after
   /// two empty ones (one can be a receive thread held up by the machine). What was received is
   /// recorded in any case (the queue is worked off after the readers are gone).
+  ///
+  /// A pace is no proof of being caught up: a recorder starved on a loaded machine takes fewer
+  /// than that while it is behind (it stopped 584 ticks short of a lockstep run's end). So
+  /// first it takes the newest device tick the components report after the stop (their next
+  /// ~10 Hz health, waited for up to kReportWait), and the pace counts only once the truth
+  /// stream has reached that tick.
   void drain() {
     constexpr auto kDrainWindow = 100ms;
     constexpr int64_t kCaughtUpSamples = 150;  // 1.5x the 100 samples of 1 kHz in 100 ms
     constexpr auto kDrainMax = 2s;
+    constexpr auto kReportWait = 250ms;
     const auto start = std::chrono::steady_clock::now();
+    const int64_t reports = health_reports_.load();
+    while (health_reports_.load() == reports &&
+           std::chrono::steady_clock::now() - start < kReportWait) {
+      std::this_thread::sleep_for(kPoll);
+      process_queue();
+    }
+    const uint64_t target = device_tick_.load();
     const int64_t first = truth_samples_.load();
     int64_t last = first;
     int empty_windows = 0;
@@ -336,7 +362,8 @@ class RecordNode {
       last += in_window;
       const auto spent = std::chrono::steady_clock::now() - start;
       empty_windows = in_window == 0 ? empty_windows + 1 : 0;
-      if ((in_window > 0 && in_window <= kCaughtUpSamples) || empty_windows >= 2) break;
+      const bool reached = truth_tick_max_.load() >= target;
+      if ((reached && in_window > 0 && in_window <= kCaughtUpSamples) || empty_windows >= 2) break;
       if (spent >= kDrainMax) {
         log::warn("shutdown: still ", in_window, " truth samples per 100 ms after ",
                   std::chrono::duration_cast<std::chrono::milliseconds>(spent).count(),
@@ -348,7 +375,8 @@ class RecordNode {
               std::chrono::duration_cast<std::chrono::milliseconds>(
                   std::chrono::steady_clock::now() - start)
                   .count(),
-              " ms of draining");
+              " ms of draining, up to tick ", truth_tick_max_.load(), " (the device reported ",
+              target, " after the stop)");
   }
 
   void write_ready_rows() {
@@ -395,7 +423,10 @@ class RecordNode {
   pattern::PatternSample plan_sample_;
   RecordRow row_;
   uint64_t last_tick_ = 0;
-  std::atomic<int64_t> truth_samples_{0};  // truth samples received (drain())
+  std::atomic<int64_t> truth_samples_{0};    // truth samples received (drain())
+  std::atomic<uint64_t> truth_tick_max_{0};  // the newest truth tick received (drain())
+  std::atomic<uint64_t> device_tick_{0};     // the newest tick on any health report (drain())
+  std::atomic<int64_t> health_reports_{0};
   std::atomic<int64_t>& rows_written_;
   std::atomic<int64_t>& rows_flushed_;
   std::atomic<int64_t>& ticks_missing_;
@@ -414,6 +445,7 @@ class RecordNode {
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType>> stabilizer_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::SensorStatePubSubType>> sensors_in_;
   std::unique_ptr<bus::CallbackReader<lola_msgs::msg::GroundTruthPubSubType>> truth_in_;
+  std::unique_ptr<bus::CallbackReader<lola_msgs::msg::HealthPubSubType>> health_in_;
 };
 
 }  // namespace
