@@ -20,11 +20,14 @@ bool ModelIdentification::window_error(const PredictionWindow& w, int d, const M
   const mpc_stabilizer::Horizon& h = w.horizons[static_cast<std::size_t>(d)];
   const double tick_s = 1e-3;
   const auto last = static_cast<uint64_t>(std::llround(h.steps * h.step_s / tick_s));
-  if (w.start_tick < first_tick_ || w.start_tick + last >= first_tick_ + truth_.size()) return false;
-  mpc_stabilizer::MpcSolver solver(p, mpc_stabilizer::CostWeights{}, mpc_stabilizer::SolverConfig{}, h.steps);
+  if (w.start_tick < first_tick_ || w.start_tick + last >= first_tick_ + truth_.size())
+    return false;
+  mpc_stabilizer::MpcSolver solver(p, mpc_stabilizer::CostWeights{}, mpc_stabilizer::SolverConfig{},
+                                   h.steps);
   std::vector<double> u(static_cast<std::size_t>(h.steps), 0.0);
   const std::vector<double>& applied = w.u[static_cast<std::size_t>(d)];
-  for (std::size_t k = 0; k < u.size() && k < applied.size(); ++k) u[k] = applied[k];
+  for (std::size_t k = 0; k < u.size() && k < applied.size(); ++k)
+    u[k] = applied[k];
   solver.cost(h, u.data(), h.offset_start);
   mpc_stabilizer::TFrame frame;
   frame.yaw = w.frame_yaw;
@@ -33,7 +36,8 @@ bool ModelIdentification::window_error(const PredictionWindow& w, int d, const M
   excursion = 0.0;
   for (int k = 0; k <= h.steps; ++k) {
     const auto tick = w.start_tick + static_cast<uint64_t>(std::llround(k * h.step_s / tick_s));
-    const double truth = mpc_stabilizer::direction_inclination(truth_[static_cast<std::size_t>(tick - first_tick_)], frame, dir);
+    const double truth = mpc_stabilizer::direction_inclination(
+        truth_[static_cast<std::size_t>(tick - first_tick_)], frame, dir);
     const double e = solver.trajectory()[static_cast<std::size_t>(k)][1] - truth;
     sum += e * e;
     excursion = std::max(excursion, std::abs(truth));
@@ -62,7 +66,9 @@ double ModelIdentification::worst_ratio(const std::vector<WindowScore>& scores) 
   double worst = 0.0;
   for (const WindowScore& s : scores)
     for (int d = 0; d < 2 && !s.nominal; ++d)
-      if (s.pushed[static_cast<std::size_t>(d)]) worst = std::max(worst, s.rms_error[static_cast<std::size_t>(d)] / std::max(s.excursion[static_cast<std::size_t>(d)], 1e-6));
+      if (s.pushed[static_cast<std::size_t>(d)])
+        worst = std::max(worst, s.rms_error[static_cast<std::size_t>(d)] /
+                                    std::max(s.excursion[static_cast<std::size_t>(d)], 1e-6));
   return worst;
 }
 
@@ -80,15 +86,44 @@ double ModelIdentification::objective(int direction, const ModelParameters& p) c
   return n > 0 ? sum / n : std::numeric_limits<double>::infinity();
 }
 
+namespace {
+
+/// The config range of one ModelParameters field (by address), from its visit(): a fitted
+/// value outside it would be written to a config that the loader then refuses (a walking fit
+/// once wrote a 10.9 m lever).
+struct FieldRange {
+  const double* target;
+  config::Range range;
+  template <class T>
+  void field(const char*, T& value, const char*, config::Range r) {
+    if (static_cast<const void*>(&value) == static_cast<const void*>(target)) range = r;
+  }
+  template <class T>
+  void field(const char*, T&, const char*) {}
+};
+
+config::Range range_of(ModelParameters& p, const double& member) {
+  FieldRange f{&member, {}};
+  p.visit(f);
+  return f.range;
+}
+
+}  // namespace
+
 ModelParameters ModelIdentification::fit(int direction, const ModelParameters& start) const {
   // The identified figures: k_c, d_c, K_p, K_d, d_edge (the masses come from the robot).
   const auto field = [](ModelParameters& p, int i) -> double& {
     switch (i) {
-      case 0: return p.contact_stiffness;
-      case 1: return p.contact_damping;
-      case 2: return p.stabilization_kp;
-      case 3: return p.stabilization_kd;
-      default: return p.stabilization_lever;
+      case 0:
+        return p.contact_stiffness;
+      case 1:
+        return p.contact_damping;
+      case 2:
+        return p.stabilization_kp;
+      case 3:
+        return p.stabilization_kd;
+      default:
+        return p.stabilization_lever;
     }
   };
   ModelParameters best = start;
@@ -99,7 +134,10 @@ ModelParameters ModelIdentification::fit(int direction, const ModelParameters& s
       for (int i = 0; i < 5; ++i) {
         for (double scale : {factor, 1.0 / factor}) {
           ModelParameters trial = best;
-          field(trial, i) *= scale;
+          double& value = field(trial, i);
+          const config::Range r = range_of(trial, value);
+          value = std::clamp(value * scale, r.min, r.max);
+          if (value == field(best, i)) continue;  // at its bound
           const double j = objective(direction, trial);
           if (j < best_j) {
             best = trial;
