@@ -18,3 +18,9 @@ add_dependencies(fig4_test lola_sim lola_hal lola_planner lola_local_stabilizer_
 lola_target_warnings(fig4_test)
 gtest_discover_tests(fig4_test PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
                      ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")
+
+# --identify writes a config the loader takes: every fitted figure inside its range (on the
+# walking pushes the fit once wrote a 10.9 m lever, out of [0, 1]); then a run with it.
+add_test(NAME mpc.identification_writes_a_loadable_config
+         COMMAND sh -c "\"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/identify_model_walking.yaml\" --identify \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null && \"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/stand.yaml\" --mpc-config \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null")
+set_tests_properties(mpc.identification_writes_a_loadable_config PROPERTIES LABELS integration TIMEOUT 180)
