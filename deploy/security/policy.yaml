@@ -48,7 +48,7 @@ identities:
   record:              # lola_record: reads only
     participant: lola_record
     publish: [health]
-    subscribe: [plan, control/modification, stabilizer, sensors, sim/truth]
+    subscribe: [plan, control/modification, stabilizer, sensors, sim/truth, health]  # health: how far the device got (the drain at a stop)
   scenario:            # lola_scenario: the operator's commands and the test's pushes, and what it measures
     participant: lola_scenario
     publish: [user/command, sim/control, sim/push, health]

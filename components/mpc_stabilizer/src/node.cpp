@@ -195,6 +195,13 @@ class MpcStabilizerNode {
       default:
         break;
     }
+    if (solved_once_ && tick == last_tick_ && message_.tick() == tick) {
+      // A redelivery (a paused device repeats its tick): the output again, for a consumer
+      // that matched after it went out. In lockstep local_stabilizer_ik waits for it at tick
+      // apply - 1; a solve of the paused tick 0 that it missed cost it 3 s and changed the run.
+      output_.publish(message_);
+      return;
+    }
     if (tick % static_cast<uint64_t>(config_.period_ticks) != 0 || (solved_once_ && tick <= last_tick_)) return;
     if (deferred_valid_) {
       if (deferred_.tick() == tick) return;  // a redelivery of the waiting sample
