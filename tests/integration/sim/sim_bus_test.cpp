@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <thread>
@@ -327,6 +328,57 @@ TEST(SimBus, LockstepWithTheSameSeedGivesTheIdenticalStateStream) {
   // The scripted joint really moved, so the comparison is not of two idle streams.
   const int j = light_joint();
   EXPECT_GT(std::abs(a.back().joint_position()[j] - a.front().joint_position()[j]), 0.01);
+}
+
+/// The state after tick 1 of a lockstep run started paused, given the commands for tick 1
+/// (each an offset of the light joint, sent in order while paused) and nothing after.
+State first_tick_after(int domain, const std::vector<double>& offsets_for_tick_1) {
+  lola::test::TempDir dir("sim_bus_newest");
+  const std::string config = dir.path() + "/sim.yaml";
+  {
+    std::string text = lola::test::read_file(LOLA_SOURCE_DIR "/config/lola_sim.yaml").value_or("");
+    const std::string from = "start_paused: false", to = "start_paused: true";
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos);
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    std::ofstream(config) << text;
+  }
+  auto sim = lola::test::Process({{LOLA_SIM, "--config", config, "--domain", std::to_string(domain),
+                                   "--lockstep", "--seed", "1"},
+                                  {{"SKIP_DEFAULT_XML_FILE", "1"}}});
+  BusClient bus(domain);
+  lola::bus::Writer<lola_msgs::msg::SimControlPubSubType> control(bus.participant,
+                                                                  lola::bus::topics::kSimControl);
+  EXPECT_TRUE(wait_ready(sim)) << sim.transcript();
+  EXPECT_TRUE(bus.matched());
+  EXPECT_TRUE(lola::bus::wait_until([&] { return control.matched() > 0; }, 20s, bus.shutdown));
+  State s{};
+  EXPECT_EQ(bus.state.wait_for_tick(0, 10s, s), WaitResult::kSample);  // paused at tick 0
+  const int j = light_joint();
+  for (const double offset : offsets_for_tick_1) bus.command.publish(bus.make_command(0, j, offset));
+  EXPECT_EQ(bus.command.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  lola_msgs::msg::SimControl run{};
+  run.sequence_number(1);
+  run.command(lola_msgs::msg::SimControl_Constants::RUN);
+  control.publish(run);
+  EXPECT_EQ(bus.state.wait_for_tick(1, 10s, s), WaitResult::kSample);
+  EXPECT_EQ(s.tick(), 1u);
+  return s;
+}
+
+// Two commands for one tick (the hal's hold while no controller has answered, then the
+// controller's): the device applies the newer one, on the DDS device topics as on the wire
+// protocol, so both device paths run the same motion (tests/integration/hardware_bridge).
+TEST(SimBus, InLockstepTheNewestCommandForATickIsApplied) {
+  const State both = first_tick_after(145, {0.0, 0.3});
+  const State newer_only = first_tick_after(146, {0.3});
+  const State older_only = first_tick_after(147, {0.0});
+  const int j = light_joint();
+  EXPECT_EQ(both.joint_position(), newer_only.joint_position());
+  EXPECT_EQ(both.joint_velocity(), newer_only.joint_velocity());
+  EXPECT_NE(both.joint_velocity()[j], older_only.joint_velocity()[j])
+      << "the two commands do not move joint " << j << " apart in one tick";
 }
 
 TEST(SimBus, SimStandGraphStandsUnderCompose) {
