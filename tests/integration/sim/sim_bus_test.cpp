@@ -355,7 +355,8 @@ State first_tick_after(int domain, const std::vector<double>& offsets_for_tick_1
   State s{};
   EXPECT_EQ(bus.state.wait_for_tick(0, 10s, s), WaitResult::kSample);  // paused at tick 0
   const int j = light_joint();
-  for (const double offset : offsets_for_tick_1) bus.command.publish(bus.make_command(0, j, offset));
+  for (const double offset : offsets_for_tick_1)
+    bus.command.publish(bus.make_command(0, j, offset));
   EXPECT_EQ(bus.command.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)),
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   lola_msgs::msg::SimControl run{};
