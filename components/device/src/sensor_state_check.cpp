@@ -1,6 +1,7 @@
 #include "lola/device/sensor_state_check.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace lola::device {
 namespace {
@@ -44,6 +45,24 @@ const char* sensor_state_problem(const lola_msgs::msg::SensorState& m) {
   if (m.total_normal_force() < -1e3 || m.total_normal_force() > 1e5)
     return "total normal force outside [-1e3, 1e5] N";
   return nullptr;
+}
+
+const SensorsIntake::Result& SensorsIntake::offer(const lola_msgs::msg::SensorState& m) {
+  result_ = Result{};
+  if (const char* problem = sensor_state_problem(m)) {
+    result_.tick = TickSequence::Verdict::kStray;
+    result_.refused_by = &invalid_;
+    result_.reason = problem;
+    return result_;
+  }
+  result_.tick = ticks_.offer(m.tick());
+  if (result_.tick == TickSequence::Verdict::kStray) {
+    std::snprintf(stray_reason_.data(), stray_reason_.size(), "the last tick is %llu",
+                  static_cast<unsigned long long>(ticks_.last()));
+    result_.refused_by = &stray_;
+    result_.reason = stray_reason_.data();
+  }
+  return result_;
 }
 
 }  // namespace lola::device

@@ -50,7 +50,6 @@
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/device/sensor_state_check.hpp"
-#include "lola/device/tick_sequence.hpp"
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
 #include "lola/local_stabilizer_ik/stabilizer_messages.hpp"
 #include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
@@ -283,15 +282,11 @@ class LocalStabilizerIkNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
-    // Bad content, then a tick that does not continue the hal's count: refused, not taken
-    // (sensor_state_check.hpp, tick_sequence.hpp); content first, so a refused sample of the
-    // current tick does not make the hal's own one look like a duplicate.
-    if (const char* problem = device::sensor_state_problem(m))
-      return log::warn_counted(samples_invalid_, "refused sensors of tick ", m.tick(), ": ",
-                               problem);
-    if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray)
-      return log::warn_counted(samples_stray_, "refused sensors of tick ", m.tick(),
-                               ": the last tick is ", ticks_.last());
+    // Bad content or a tick that does not continue the hal's count: refused, not taken.
+    const device::SensorsIntake::Result& in = intake_.offer(m);
+    if (!in.taken())
+      return log::warn_counted(*in.refused_by, "refused sensors of tick ", m.tick(), ": ",
+                               in.reason);
     if (deferred_valid_) {
       if (m.tick() == deferred_.tick()) return;  // a redelivery of the waiting sample
       answer_deferred(true);                     // a newer sample: the device moved on
@@ -480,7 +475,7 @@ class LocalStabilizerIkNode {
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& samples_invalid_;
   std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
-  device::TickSequence ticks_;
+  device::SensorsIntake intake_{samples_invalid_, samples_stray_};
   std::atomic<int64_t>& resyncs_;
   std::atomic<int64_t>& plans_accepted_;
   std::atomic<int64_t>& plans_refused_;

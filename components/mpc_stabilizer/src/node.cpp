@@ -27,7 +27,6 @@
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/device/sensor_state_check.hpp"
-#include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
@@ -178,14 +177,12 @@ class MpcStabilizerNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const uint64_t tick = m.tick();
-    if (const char* problem = device::sensor_state_problem(m))
-      return log::warn_counted(samples_invalid_, "refused sensors of tick ", tick, ": ", problem);
-    // A tick that does not continue the hal's count is refused (tick_sequence.hpp); a new
+    // Bad content or a tick that does not continue the hal's count: refused, not taken. A new
     // count that keeps going is a restarted device: solve from scratch.
-    switch (ticks_.offer(tick)) {
-      case device::TickSequence::Verdict::kStray:
-        return log::warn_counted(samples_stray_, "refused sensors of tick ", tick,
-                                 ": the last tick is ", ticks_.last());
+    const device::SensorsIntake::Result& in = intake_.offer(m);
+    if (!in.taken())
+      return log::warn_counted(*in.refused_by, "refused sensors of tick ", tick, ": ", in.reason);
+    switch (in.tick) {
       case device::TickSequence::Verdict::kRestart:
         log::warn("sensor tick went back to ", tick, ": device restarted, solving afresh");
         solved_once_ = false;
@@ -306,7 +303,7 @@ class MpcStabilizerNode {
   std::atomic<int64_t>& solves_;
   std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
   std::atomic<int64_t>& samples_invalid_;  // sensors samples sensor_state_problem() refused
-  device::TickSequence ticks_;
+  device::SensorsIntake intake_{samples_invalid_, samples_stray_};
   std::atomic<int64_t>& solve_us_max_;
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& plans_refused_;

@@ -25,7 +25,6 @@
 #include "lola/bus/endpoints.hpp"
 #include "lola/bus/periodic.hpp"
 #include "lola/device/sensor_state_check.hpp"
-#include "lola/device/tick_sequence.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola_msgs/msg/ExecutedModificationPubSubTypes.h"
 #include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
@@ -168,15 +167,11 @@ class ObserverNode {
   void on_sensors(const lola_msgs::msg::SensorState& m) {
     const int64_t begin_ns = bus::monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
-    // Bad content, then a tick that does not continue the hal's count: refused, not taken
-    // (sensor_state_check.hpp, tick_sequence.hpp); content first, so a refused sample of the
-    // current tick does not make the hal's own one look like a duplicate.
-    if (const char* problem = device::sensor_state_problem(m))
-      return log::warn_counted(samples_invalid_, "refused sensors of tick ", m.tick(), ": ",
-                               problem);
-    if (ticks_.offer(m.tick()) == device::TickSequence::Verdict::kStray)
-      return log::warn_counted(samples_stray_, "refused sensors of tick ", m.tick(),
-                               ": the last tick is ", ticks_.last());
+    // Bad content or a tick that does not continue the hal's count: refused, not taken.
+    const device::SensorsIntake::Result& in = intake_.offer(m);
+    if (!in.taken())
+      return log::warn_counted(*in.refused_by, "refused sensors of tick ", m.tick(), ": ",
+                               in.reason);
     last_sample_ns_ = begin_ns;
     const uint64_t tick = m.tick();
     if (published_ && tick == last_tick_ && stepped_last_) {
@@ -289,7 +284,7 @@ class ObserverNode {
   std::atomic<int64_t>& estimates_invalid_;
   std::atomic<int64_t>& samples_stray_;  // sensors ticks that did not continue the count
   std::atomic<int64_t>& samples_invalid_;  // sensors samples sensor_state_problem() refused
-  device::TickSequence ticks_;
+  device::SensorsIntake intake_{samples_invalid_, samples_stray_};
   std::atomic<int64_t>& samples_without_plan_;
   std::atomic<int64_t>& restarts_;
   std::atomic<int64_t>& non_finite_inputs_;

@@ -1,5 +1,6 @@
 // sensor_state_problem: a sample as the hal publishes it passes; a non-finite or physically
 // impossible value anywhere is named.
+// SensorsIntake: content before tick, each refusal with its counter and reason.
 #include "lola/device/sensor_state_check.hpp"
 
 #include <gtest/gtest.h>
@@ -69,6 +70,50 @@ TEST(SensorStateCheck, ImpossibleValuesAreNamed) {
   m = good();
   m.total_normal_force(-5.0);  // sensor noise on an unloaded robot: fine
   EXPECT_EQ(problem(m), "");
+}
+
+}  // namespace
+
+namespace {
+
+using lola::device::SensorsIntake;
+using Verdict = lola::device::TickSequence::Verdict;
+
+lola_msgs::msg::SensorState at(uint64_t tick) {
+  lola_msgs::msg::SensorState m = good();
+  m.tick(tick);
+  return m;
+}
+
+// Content first, then the tick: a bad sample of the current tick is refused as invalid and
+// does not count as that tick, so the hal's own sample of it is still taken.
+TEST(SensorsIntake, BadContentIsRefusedBeforeItsTickCounts) {
+  std::atomic<int64_t> invalid{0}, stray{0};
+  SensorsIntake intake(invalid, stray);
+  EXPECT_EQ(intake.offer(at(1000)).tick, Verdict::kFirst);
+  lola_msgs::msg::SensorState bad = at(1001);
+  bad.inclination()[0] = std::nan("");
+  const SensorsIntake::Result& r = intake.offer(bad);
+  EXPECT_FALSE(r.taken());
+  EXPECT_EQ(r.refused_by, &invalid);
+  EXPECT_EQ(std::string(r.reason), problem(bad));
+  const SensorsIntake::Result& ok = intake.offer(at(1001));
+  EXPECT_TRUE(ok.taken());
+  EXPECT_EQ(ok.tick, Verdict::kNext);
+}
+
+TEST(SensorsIntake, AStrayTickIsRefusedWithTheLastTickAndTheStreamGoesOn) {
+  std::atomic<int64_t> invalid{0}, stray{0};
+  SensorsIntake intake(invalid, stray);
+  intake.offer(at(1000));
+  const SensorsIntake::Result& r = intake.offer(at(5));
+  EXPECT_FALSE(r.taken());
+  EXPECT_EQ(r.refused_by, &stray);
+  EXPECT_EQ(std::string(r.reason), "the last tick is 1000");
+  EXPECT_EQ(intake.offer(at(1001)).tick, Verdict::kNext);
+  EXPECT_EQ(intake.offer(at(1001)).tick, Verdict::kDuplicate);
+  EXPECT_EQ(intake.last_tick(), 1001u);
+  EXPECT_EQ(invalid.load() + stray.load(), 0) << "the consumer counts (log::warn_counted)";
 }
 
 }  // namespace
