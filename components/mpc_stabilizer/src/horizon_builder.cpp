@@ -52,4 +52,24 @@ ModelInputs model_inputs(const pattern::PatternSample& sample, const TFrame& fra
   return in;
 }
 
+void add_equilibrium_torque(const PredictionModel& model, Horizon& horizon) {
+  const double h = horizon.step_s;
+  double z = horizon.initial[0], zd = horizon.initial[2];
+  for (int k = 0; k <= horizon.steps; ++k) {
+    ModelInputs& in = horizon.motion[static_cast<std::size_t>(k)];
+    const Eigen::Vector4d s(z, 0.0, zd, 0.0);
+    const Eigen::Vector2d q0 = model.acceleration(s, in);
+    in.external_torque += 1.0;
+    const Eigen::Vector2d q1 = model.acceleration(s, in);
+    in.external_torque -= 1.0;
+    const Eigen::Vector2d slope = q1 - q0;  // d qddot / d tau: M^-1 e_2, phiddot's > 0
+    const double tau = -q0[1] / slope[1];
+    in.external_torque += tau;
+    const double zdd = q0[0] + slope[0] * tau;
+    z += h * zd;
+    zd += h * zdd;
+  }
+}
+
 }  // namespace lola::mpc_stabilizer
+

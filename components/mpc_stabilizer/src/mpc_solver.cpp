@@ -13,6 +13,9 @@ void Horizon::reserve(int max_steps) {
   blend.reserve(n);
   blend_rate.reserve(n);
   blend_acceleration.reserve(n);
+  follow_blend.reserve(n);
+  follow_blend_rate.reserve(n);
+  follow_blend_acceleration.reserve(n);
 }
 
 void Horizon::set_steps(int n) {
@@ -23,6 +26,9 @@ void Horizon::set_steps(int n) {
   blend.assign(size, 0.0);
   blend_rate.assign(size, 0.0);
   blend_acceleration.assign(size, 0.0);
+  follow_blend.assign(size, 0.0);
+  follow_blend_rate.assign(size, 0.0);
+  follow_blend_acceleration.assign(size, 0.0);
 }
 
 MpcSolver::MpcSolver(const ModelParameters& model, const CostWeights& weights,
@@ -47,6 +53,10 @@ ModelInputs MpcSolver::applied_inputs(const Horizon& horizon, int k, double u, d
     f.x += move * horizon.blend[static_cast<std::size_t>(k)];
     f.xd += move * horizon.blend_rate[static_cast<std::size_t>(k)];
     f.xdd += move * horizon.blend_acceleration[static_cast<std::size_t>(k)];
+    MassMotion& o = in.feet[static_cast<std::size_t>(1 - horizon.modified_foot)];
+    o.x += move * horizon.follow_blend[static_cast<std::size_t>(k)];
+    o.xd += move * horizon.follow_blend_rate[static_cast<std::size_t>(k)];
+    o.xdd += move * horizon.follow_blend_acceleration[static_cast<std::size_t>(k)];
   }
   return in;
 }
@@ -121,7 +131,10 @@ double MpcSolver::gradient(const Horizon& horizon, const double* u, double p, do
       const std::size_t kk = static_cast<std::size_t>(k);
       const Eigen::Vector3d dfoot(horizon.blend[kk], horizon.blend_rate[kk],
                                   horizon.blend_acceleration[kk]);
-      g_p += h * (d.mass[static_cast<std::size_t>(1 + foot)] * dfoot).dot(psi_q);
+      const Eigen::Vector3d dother(horizon.follow_blend[kk], horizon.follow_blend_rate[kk],
+                                   horizon.follow_blend_acceleration[kk]);
+      g_p += h * (d.mass[static_cast<std::size_t>(1 + foot)] * dfoot +
+                  d.mass[static_cast<std::size_t>(2 - foot)] * dother).dot(psi_q);
     }
     // psi_k = 2 h Q e_k + (I + h f_x)^T psi_{k+1}.
     State next = psi;

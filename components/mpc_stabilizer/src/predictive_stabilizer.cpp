@@ -122,6 +122,14 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
     frame.yaw = 0.5 * (sample_.feet[0].yaw + sample_.feet[1].yaw);
   }
   r.frame_yaw = frame.yaw;
+  // The other foot's step after the modified one (re-anchored at the moved foot).
+  const pattern::Footstep* following = nullptr;
+  if (step) {
+    const auto next = static_cast<std::size_t>(step - plan.footsteps.data()) + 1;
+    if (next < plan.footsteps.size() && plan.footsteps[next].side != step->side &&
+        plan.footsteps[next].t_liftoff_s >= step->t_touchdown_s)
+      following = &plan.footsteps[next];
+  }
   const int feet_on_ground = sample_.support == pattern::Support::kDouble ? 2 : 1;
   r.has_step = step != nullptr;
   r.step_index = step ? step->index : 0;
@@ -184,12 +192,18 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
       x[5] += tick_s * u;
     }
     H.initial = x;
+    const std::string& eq = config_.equilibrium_torque;
+    if (eq == "both" || (eq != "none" && (eq == "sagittal") == (d == Direction::kSagittal)))
+      add_equilibrium_torque(model, H);
 
     // The modified step: the foot's offset blends from where it is to p at the touchdown.
     double p = 0.0;
     std::fill(H.blend.begin(), H.blend.end(), 0.0);
     std::fill(H.blend_rate.begin(), H.blend_rate.end(), 0.0);
     std::fill(H.blend_acceleration.begin(), H.blend_acceleration.end(), 0.0);
+    std::fill(H.follow_blend.begin(), H.follow_blend.end(), 0.0);
+    std::fill(H.follow_blend_rate.begin(), H.follow_blend_rate.end(), 0.0);
+    std::fill(H.follow_blend_acceleration.begin(), H.follow_blend_acceleration.end(), 0.0);
     int k1 = n;
     if (step) {
       const int side = pattern::foot_index(step->side);
@@ -199,6 +213,12 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
       for (int k = 0; k <= n; ++k)
         quintic_blend(t_apply + k * h, t_begin, step->t_touchdown_s, H.blend[static_cast<std::size_t>(k)],
                       H.blend_rate[static_cast<std::size_t>(k)], H.blend_acceleration[static_cast<std::size_t>(k)]);
+      if (config_.follow_step && following && following->t_liftoff_s < t_apply + n * h) {
+        for (int k = 0; k <= n; ++k)
+          quintic_blend(t_apply + k * h, following->t_liftoff_s, following->t_touchdown_s,
+                        H.follow_blend[static_cast<std::size_t>(k)], H.follow_blend_rate[static_cast<std::size_t>(k)],
+                        H.follow_blend_acceleration[static_cast<std::size_t>(k)]);
+      }
       const int td = static_cast<int>(std::lround((step->t_touchdown_s - t_apply) / h));
       H.touchdown_step = td <= n ? td : -1;
       k1 = std::min(td, n);

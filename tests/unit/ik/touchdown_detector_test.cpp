@@ -173,6 +173,52 @@ TEST(TouchdownDetector, OneTouchdownAtTheFirstStanceTickWhereTheLegsPutTheFoot) 
   EXPECT_EQ(f.detector.last().step_index, 7u);
 }
 
+// A foot that takes the robot's weight before its planned touchdown, after which the stance
+// foot lets go of the ground, is placed where it was when it took the weight: the unloaded
+// stance foot may be dragged by its leg (the posture read at the planned touchdown then has
+// the drag in it). If the stance foot keeps its load, or without force measurements, the
+// posture at the planned touchdown counts.
+TEST(TouchdownDetector, AFootThatLandsEarlyIsPlacedWhereItTookTheLoad) {
+  enum Variant { kStanceLetsGo, kStanceKeepsItsLoad, kNoForces };
+  for (const Variant variant : {kStanceLetsGo, kStanceKeepsItsLoad, kNoForces}) {
+    Fixture f;
+    f.plan.start_tick = f.tick;  // plan time 0 at the first tick: step 7 swings 0.6 .. 1.1 s
+    f.detector.reset(f.targets);
+    const Eigen::Vector3d right_ground = f.targets.feet[kRight].position;
+    const auto loads = [&](double left_n, double right_n) {
+      f.measured.sole_wrench_valid = {variant != kNoForces, variant != kNoForces};
+      f.measured.sole_wrench[kLeft].force = Eigen::Vector3d(0.0, 0.0, left_n);
+      f.measured.sole_wrench[kRight].force = Eigen::Vector3d(0.0, 0.0, right_n);
+    };
+    loads(300.0, 300.0);
+    f.run(600, true, true, 1, f.nominal);  // double support, step 7 next
+    // The left foot lifts off: still loaded in its first ticks, which is no landing.
+    loads(400.0, 190.0);
+    f.run(100, false, true, 1, f.nominal);
+    loads(0.0, 590.0);
+    f.run(300, false, true, 1, f.nominal);
+    // 0.1 s before its touchdown it takes the weight in the nominal posture ...
+    loads(420.0, 170.0);
+    f.run(2, false, true, 1, f.nominal);
+    // ... and then the legs' posture changes (the right foot dragged 5 cm back if unloaded).
+    Eigen::VectorXd dragged = f.nominal;
+    const model::JointIndex hip_pitch = f.robot.model.joint_index("r_hip_pitch");
+    dragged[hip_pitch] += 0.06;
+    loads(590.0, variant == kStanceKeepsItsLoad ? 200.0 : 0.0);
+    f.run(98, false, true, 1, dragged);
+    ASSERT_TRUE(f.once(true, true, 2, dragged));
+    const SolePoses nominal = stance_soles(f.robot, f.nominal);
+    const Eigen::Vector3d expected = right_ground + (nominal.left.translation() - nominal.right.translation());
+    const double error = (f.detector.last().position.head<2>() - expected.head<2>()).norm();
+    if (variant == kStanceLetsGo) {
+      EXPECT_LT(error, 1e-9) << "read at the take-over, not at the planned touchdown";
+    } else {
+      EXPECT_GT(error, 0.02) << "variant " << variant << ": the posture at the planned touchdown counts";
+    }
+    EXPECT_EQ(f.detector.count(), 1u);
+  }
+}
+
 TEST(TouchdownDetector, OdometryTurnsWithTheStanceFootHeading) {
   // The robot stands turned by 0.5 rad and shifted: the nominal sole-to-sole offset turns
   // with the stance foot.

@@ -2,9 +2,12 @@
 // differences (with contact switches in the horizon), and the solver's guarantees.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
+#include "lola/mpc_stabilizer/horizon_builder.hpp"
 #include "lola/mpc_stabilizer/mpc_solver.hpp"
 #include "mpc_test_support.hpp"
 
@@ -87,6 +90,86 @@ TEST(MpcSolver, AdjointGradientMatchesCentralDifferencesAcrossContactSwitches) {
   }
   EXPECT_GT(checked, 4 * 80);
   EXPECT_LT(skipped, checked / 10);
+}
+
+// The step after the modified one moves with Delta L (the planner re-anchors it at the moved
+// foot): its share of dJ/dDelta L is exact too, and it changes the cost.
+TEST(MpcSolver, TheFollowingStepsShareOfTheGradientMatchesCentralDifferences) {
+  const ModelParameters p = test::test_model();
+  MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
+  const double eps = 1e-6;
+  int checked = 0;
+  for (int trial = 0; trial < 2; ++trial) {
+    test::StepInPlace gait;
+    gait.x0 = trial ? 0.1 : 0.0;
+    gait.x1 = trial ? -0.1 : 0.0;
+    gait.liftoff = 0.0;
+    gait.touchdown = 0.35;
+    gait.follow = true;
+    gait.follow_liftoff = 0.45;
+    gait.follow_touchdown = 0.75;
+    const Horizon h = gait.make(0.05, kSteps, pushed_state(p, 0.01, 0.05));
+    ASSERT_GT(h.follow_blend[static_cast<std::size_t>(kSteps)], 0.99);
+    std::vector<double> u(kSteps, 0.1);
+    const double param = 0.04;
+    std::vector<double> g(kSteps);
+    double g_p = 0.0;
+    solver.gradient(h, u.data(), param, g.data(), g_p);
+    const std::vector<int> base = branches(solver, h, u, param);
+    const double jp = solver.cost(h, u.data(), param + eps);
+    const bool same_p = branches(solver, h, u, param + eps) == base;
+    const double jm = solver.cost(h, u.data(), param - eps);
+    const bool same_m = branches(solver, h, u, param - eps) == base;
+    ASSERT_TRUE(same_p && same_m) << "the active contact set changed at +-eps";
+    const double fd = (jp - jm) / (2.0 * eps);
+    EXPECT_LT(std::abs(fd - g_p) / std::max(std::abs(fd), 1e-9), 1e-6) << "Delta L: adjoint " << g_p << " fd " << fd;
+    ++checked;
+
+    Horizon alone = h;  // the same without the following step's move
+    std::fill(alone.follow_blend.begin(), alone.follow_blend.end(), 0.0);
+    std::fill(alone.follow_blend_rate.begin(), alone.follow_blend_rate.end(), 0.0);
+    std::fill(alone.follow_blend_acceleration.begin(), alone.follow_blend_acceleration.end(), 0.0);
+    EXPECT_NE(solver.cost(alone, u.data(), param), solver.cost(h, u.data(), param));
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+// add_equilibrium_torque: on a plan whose CoM sways between two grounded feet (which the
+// contacts alone would answer with a tilt), the unmodified plan stays upright; a pushed
+// state still falls away from upright, and the gradient stays exact (the torque is an input).
+TEST(MpcSolver, TheEquilibriumTorqueHoldsTheUnmodifiedPlanUpright) {
+  const ModelParameters p = test::test_model();
+  MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
+  test::StepInPlace gait;
+  gait.x0 = 0.1;
+  gait.x1 = -0.1;
+  gait.sway = 0.05;
+  gait.step = false;
+  State upright = State::Zero();
+  upright[0] = test::static_z(p);
+  const std::vector<double> u(kSteps, 0.0);
+  const auto max_phi = [&](const Horizon& h) {
+    solver.cost(h, u.data(), 0.0);
+    double m = 0.0;
+    for (const State& x : solver.trajectory()) m = std::max(m, std::abs(x[1]));
+    return m;
+  };
+  Horizon plain = gait.make(0.1, kSteps, upright);
+  EXPECT_GT(max_phi(plain), 1e-3) << "the contacts alone tilt the model under the swaying plan";
+  add_equilibrium_torque(solver.model(), plain);
+  EXPECT_LT(max_phi(plain), 1e-12);
+
+  Horizon pushed = gait.make(0.1, kSteps, pushed_state(p, 0.02, 0.1));
+  add_equilibrium_torque(solver.model(), pushed);
+  EXPECT_GT(max_phi(pushed), 0.02);
+  std::vector<double> g(kSteps), up(u), um(u);
+  double g_p = 0.0;
+  solver.gradient(pushed, u.data(), 0.0, g.data(), g_p);
+  const double eps = 1e-6;
+  up[40] += eps;
+  um[40] -= eps;
+  const double fd = (solver.cost(pushed, up.data(), 0.0) - solver.cost(pushed, um.data(), 0.0)) / (2.0 * eps);
+  EXPECT_NEAR(fd, g[40], 1e-6 * std::max(1.0, std::abs(fd)));
 }
 
 TEST(MpcSolver, CostNeverIncreasesAndBoundsHold) {

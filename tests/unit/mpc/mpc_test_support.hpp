@@ -31,6 +31,10 @@ struct StepInPlace {
   double liftoff = 0.1, touchdown = 0.6;
   double sway = 0.0;
   bool step = true;
+  // Foot 0's following step, re-anchored at the moved foot 1: it swings from follow_liftoff
+  // to follow_touchdown and lands moved by as much (Horizon::follow_blend).
+  bool follow = false;
+  double follow_liftoff = 0.8, follow_touchdown = 1.3;
   Horizon make(double t0, int n, const State& initial) const {
     Horizon h;
     h.step_s = 0.003;
@@ -49,7 +53,19 @@ struct StepInPlace {
         in.feet[1].zetad = 0.05 * 2.0 * std::sin(a) * std::cos(a) * M_PI / T;
         in.feet[1].zetadd = 0.05 * 2.0 * std::cos(2.0 * a) * (M_PI / T) * (M_PI / T);
       }
+      if (follow && t > follow_liftoff && t < follow_touchdown) {
+        const double T = follow_touchdown - follow_liftoff, a = M_PI * (t - follow_liftoff) / T;
+        in.feet[0].zeta = 0.05 * std::sin(a) * std::sin(a);
+        in.feet[0].zetad = 0.05 * 2.0 * std::sin(a) * std::cos(a) * M_PI / T;
+        in.feet[0].zetadd = 0.05 * 2.0 * std::cos(2.0 * a) * (M_PI / T) * (M_PI / T);
+      }
       double s, sd, sdd;
+      if (follow) {
+        quintic_blend(t, std::max(t0, follow_liftoff), follow_touchdown, s, sd, sdd);
+        h.follow_blend[static_cast<std::size_t>(k)] = s;
+        h.follow_blend_rate[static_cast<std::size_t>(k)] = sd;
+        h.follow_blend_acceleration[static_cast<std::size_t>(k)] = sdd;
+      }
       quintic_blend(t, std::max(t0, liftoff), touchdown, s, sd, sdd);
       if (!step) { s = 1.0; sd = sdd = 0.0; }
       h.blend[static_cast<std::size_t>(k)] = s;

@@ -71,4 +71,14 @@ ModelInputs model_inputs(const pattern::PatternSample& sample, const TFrame& fra
                          const MassSplit& masses,
                          const std::array<Eigen::Vector3d, 2>& foot_offsets);
 
+/// Adds to each grid point's external torque the torque that holds the model upright on the
+/// unmodified plan (phi = phidot = 0, dx_b = 0, u = 0, the modified foot where it is going):
+/// the moment the local stabilizer's force control puts on the ground to realize the plan's
+/// ZMP. Without it two grounded point contacts share the load by their compression alone, so
+/// upright the model cannot follow a ZMP that moves between the feet (walking) and tips
+/// under the plan. z, zdot follow the model from the horizon's initial state. phiddot is
+/// affine in the torque (contacts and saturation do not depend on it at phi = phidot = 0), so
+/// two evaluations per grid point solve for it exactly. No allocation.
+void add_equilibrium_torque(const PredictionModel& model, Horizon& horizon);
+
 }  // namespace lola::mpc_stabilizer

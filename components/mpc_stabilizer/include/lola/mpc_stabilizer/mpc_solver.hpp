@@ -12,6 +12,8 @@
 // scheme; within a step the model's active contacts and saturation branch are those of x_k):
 //   psi_N = 2 S e_N,  psi_k = 2 h Q e_k + (I + h f_x,k)^T psi_{k+1}
 //   dJ/du_k = 2 h R u_k + h f_u,k^T psi_{k+1},   dJ/dp = sum_k (-2 h Q_44 e_k,4 + h f_p,k^T psi_{k+1}) - 2 S_44 e_N,4
+// p moves the modified foot by (p - offset_start) sigma_k and the other foot's following step
+// by the same times its own blend (the planner re-anchors it at the moved foot).
 // CG works on the stacked vector [u; p] with the inner product <a, b> = sum_k h a_k b_k + w a_p b_p
 // (its gradient is [dJ/du_k / h; dJ/dp / w]), one Fletcher-Reeves beta, the steepest descent
 // again whenever the direction is not a descent one, and directions projected onto the
@@ -46,6 +48,12 @@ struct Horizon {
   std::vector<double> blend;          // sigma_k: 0 -> 1 from the foot's move start to its touchdown
   std::vector<double> blend_rate;     // d sigma / dt [1/s]
   std::vector<double> blend_acceleration;  // [1/s^2]
+  // The other foot's next step, when it lands after the modified one: the planner re-anchors
+  // it at the moved foot, so it lands moved by as much (0 -> 1 over its swing; all 0 when it
+  // is not in the horizon or follow_step is off).
+  std::vector<double> follow_blend;
+  std::vector<double> follow_blend_rate;          // [1/s]
+  std::vector<double> follow_blend_acceleration;  // [1/s^2]
   double offset_start = 0.0;          // the modified foot's offset included in `motion` [m]
   int touchdown_step = -1;            // grid index of the modified foot's touchdown, -1: none
   State initial = State::Zero();      // x_0

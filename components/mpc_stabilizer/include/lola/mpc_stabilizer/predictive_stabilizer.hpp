@@ -61,6 +61,12 @@ struct PredictiveStabilizerConfig {
   double foot_height_gain = 1.0;       // [-]
   double max_foot_height = 0.02;       // |Delta z| [m]
   bool predict_disturbance = false;    // keep the observer's disturbance torque over the horizon
+  // Directions whose model holds the unmodified plan upright (add_equilibrium_torque):
+  // none | sagittal | lateral | both.
+  std::string equilibrium_torque = "none";
+  // The other foot's next step lands moved by Delta L as well (the planner re-anchors it at
+  // the moved foot), when it is in the horizon; false: it lands as planned.
+  bool follow_step = false;
   ModelParameters sagittal;
   ModelParameters lateral;
   CostWeights weights;
@@ -81,6 +87,9 @@ struct PredictiveStabilizerConfig {
     v.field("foot_height_gain", foot_height_gain, "", config::Range{0.0, 5.0});
     v.field("max_foot_height", max_foot_height, "[m]", config::Range{0.0, 0.1});
     v.field("predict_disturbance", predict_disturbance, "use the estimated disturbance torque");
+    v.choice("equilibrium_torque", equilibrium_torque, {"none", "sagittal", "lateral", "both"},
+             "directions whose model holds the unmodified plan upright");
+    v.field("follow_step", follow_step, "the step after the modified one moves with it");
     v.section("sagittal", sagittal, "prediction model, x direction");
     v.section("lateral", lateral, "prediction model, y direction");
     v.section("weights", weights, "cost (2)");
