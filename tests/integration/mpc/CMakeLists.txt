@@ -24,3 +24,10 @@ gtest_discover_tests(fig4_test PROPERTIES LABELS integration TIMEOUT 600 RUN_SER
 add_test(NAME mpc.identification_writes_a_loadable_config
          COMMAND sh -c "\"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/identify_model_walking.yaml\" --identify \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null && \"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/stand.yaml\" --mpc-config \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null")
 set_tests_properties(mpc.identification_writes_a_loadable_config PROPERTIES LABELS integration TIMEOUT 180)
+
+# The paper's Fig. 7 ordering for one push (config/scenarios/fig7_push.yaml): max inclination
+# with a 0.96 s horizon <= 0.8 s <= 0.72 s, no fall (lola_closed_loop, three runs, ~5 s).
+add_test(NAME mpc.fig7_horizon_ordering
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fig7_order_test.py
+                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/fig7_push.yaml)
+set_tests_properties(mpc.fig7_horizon_ordering PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,0 +1,54 @@
+#!/usr/bin/python3
+"""The paper's Fig. 7 ordering: for one push (config/scenarios/fig7_push.yaml), the max
+inclination in the pushed direction with a 0.96 s horizon <= with 0.8 s <= with 0.72 s, and no
+fall. lola_closed_loop (the controllers and the simulator in one process, deterministic).
+
+usage: fig7_order_test.py LOLA_CLOSED_LOOP SCENARIO
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import yaml
+
+HORIZONS = (0.72, 0.8, 0.96)
+
+
+def max_inclination(closed_loop, scenario, horizon, workdir):
+    with open(scenario) as f:
+        s = yaml.safe_load(f)
+    s["stabilizer"]["horizon_s"] = horizon
+    path = os.path.join(workdir, f"fig7_{horizon}.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(s, f)
+    run = subprocess.run([closed_loop, "--scenario", path], capture_output=True, text=True, timeout=300)
+    if run.returncode not in (0, 4):
+        sys.exit(f"lola_closed_loop failed ({run.returncode}) for horizon {horizon}: {run.stderr[-2000:]}")
+    m = json.loads(run.stdout)
+    force = s["pushes"][0]["force_N"]
+    # A push along x tilts about y (the metrics' "y"), one along y about x.
+    key = "y" if abs(force[0]) >= abs(force[1]) else "x"
+    return m["fell"], m["max_abs_inclination_deg"][key]
+
+
+def main(argv):
+    closed_loop, scenario = argv
+    with tempfile.TemporaryDirectory() as d:
+        results = {h: max_inclination(closed_loop, scenario, h, d) for h in HORIZONS}
+    for h in HORIZONS:
+        print(f"[ figures ] horizon {h} s: fell {results[h][0]}, max inclination {results[h][1]:.3f} deg")
+    failures = [f"horizon {h} s: the robot fell" for h in HORIZONS if results[h][0]]
+    a, b, c = (results[h][1] for h in HORIZONS)
+    if not c <= b <= a:
+        failures.append(f"not ordered: 0.96 s {c:.3f} <= 0.8 s {b:.3f} <= 0.72 s {a:.3f} deg fails")
+    if failures:
+        print("\n".join(failures))
+        return 1
+    print("Fig. 7 ordering holds")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
