@@ -266,7 +266,16 @@ TEST(RecordLoss, NoTickLostOverSixtySecondsOfStepping) {
               static_cast<unsigned long long>(f.ticks.front()),
               static_cast<unsigned long long>(f.ticks.back()), summary.c_str());
   EXPECT_NE(summary.find("ticks_missing 0,"), std::string::npos) << summary;
-  if (HasFailure()) out.keep();
+  if (HasFailure()) {
+    // What the recorder and compose said (its drain at the stop, warnings), and when.
+    std::stringstream in(run.result.out + run.result.err);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find("[record]") != std::string::npos || line.find("[compose]") != std::string::npos ||
+          line.find("warn") != std::string::npos)
+        std::printf("%s\n", line.c_str());
+    out.keep();
+  }
 }
 
 }  // namespace
