@@ -72,4 +72,3 @@ void add_equilibrium_torque(const PredictionModel& model, Horizon& horizon) {
 }
 
 }  // namespace lola::mpc_stabilizer
-
