@@ -65,8 +65,11 @@ bool TouchdownDetector::update(const pattern::PatternSample& sample,
       // It carries the robot now (at least the threshold, and more than the stance foot): from
       // here on it is the foot that stands still, and the other one may be dragged.
       const int o = 1 - f;
-      const bool carries = measured.sole_wrench_valid[f] && measured.sole_wrench_valid[o] &&
-                           measured.sole_wrench[f].force.z() >= load_threshold_n_ &&
+      const auto loaded = [&](int side) {
+        return measured.sole_wrench_valid[side] &&
+               measured.sole_wrench[side].force.z() >= load_threshold_n_;
+      };
+      const bool carries = loaded(f) && measured.sole_wrench_valid[o] &&
                            measured.sole_wrench[f].force.z() >= measured.sole_wrench[o].force.z();
       if (!landed_[f] && landing && carries) {
         odometry(f, measured, landed_position_[f], landed_yaw_[f]);
@@ -74,9 +77,7 @@ bool TouchdownDetector::update(const pattern::PatternSample& sample,
         stance_unloaded_[f] = false;
       }
       // After that the stance foot let go of the ground: it may have been dragged since.
-      if (landed_[f] && !(measured.sole_wrench_valid[o] &&
-                          measured.sole_wrench[o].force.z() >= load_threshold_n_))
-        stance_unloaded_[f] = true;
+      if (landed_[f] && !loaded(o)) stance_unloaded_[f] = true;
     } else if (in_swing_[f]) {
       Eigen::Vector2d position;
       double yaw = 0.0;

@@ -23,12 +23,16 @@ void Horizon::set_steps(int n) {
   steps = n;
   const std::size_t size = static_cast<std::size_t>(n) + 1;
   motion.resize(size);
-  blend.assign(size, 0.0);
-  blend_rate.assign(size, 0.0);
-  blend_acceleration.assign(size, 0.0);
-  follow_blend.assign(size, 0.0);
-  follow_blend_rate.assign(size, 0.0);
-  follow_blend_acceleration.assign(size, 0.0);
+  for (std::vector<double>* v : {&blend, &blend_rate, &blend_acceleration, &follow_blend,
+                                 &follow_blend_rate, &follow_blend_acceleration})
+    v->resize(size);
+  clear_blends();
+}
+
+void Horizon::clear_blends() {
+  for (std::vector<double>* v : {&blend, &blend_rate, &blend_acceleration, &follow_blend,
+                                 &follow_blend_rate, &follow_blend_acceleration})
+    std::fill(v->begin(), v->end(), 0.0);
 }
 
 MpcSolver::MpcSolver(const ModelParameters& model, const CostWeights& weights,

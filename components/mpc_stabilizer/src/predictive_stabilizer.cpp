@@ -74,6 +74,8 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
                                 " kg, m_f = " + std::to_string(masses.foot) + " kg leaves no body mass");
   if (!parse_mode(config.mode, mode_))
     throw std::invalid_argument("mpc_stabilizer: unknown mode '" + config.mode + "'");
+  const std::string& eq = config.equilibrium_torque;
+  equilibrium_ = {eq == "both" || eq == "sagittal", eq == "both" || eq == "lateral"};
   for (Horizon& h : horizons_) {
     h.reserve(steps_);
     h.set_steps(steps_);
@@ -192,18 +194,11 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
       x[5] += tick_s * u;
     }
     H.initial = x;
-    const std::string& eq = config_.equilibrium_torque;
-    if (eq == "both" || (eq != "none" && (eq == "sagittal") == (d == Direction::kSagittal)))
-      add_equilibrium_torque(model, H);
+    if (equilibrium_[du]) add_equilibrium_torque(model, H);
 
     // The modified step: the foot's offset blends from where it is to p at the touchdown.
     double p = 0.0;
-    std::fill(H.blend.begin(), H.blend.end(), 0.0);
-    std::fill(H.blend_rate.begin(), H.blend_rate.end(), 0.0);
-    std::fill(H.blend_acceleration.begin(), H.blend_acceleration.end(), 0.0);
-    std::fill(H.follow_blend.begin(), H.follow_blend.end(), 0.0);
-    std::fill(H.follow_blend_rate.begin(), H.follow_blend_rate.end(), 0.0);
-    std::fill(H.follow_blend_acceleration.begin(), H.follow_blend_acceleration.end(), 0.0);
+    H.clear_blends();
     int k1 = n;
     if (step) {
       const int side = pattern::foot_index(step->side);

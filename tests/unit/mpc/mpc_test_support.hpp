@@ -47,18 +47,16 @@ struct StepInPlace {
       in.body = {sway * std::sin(w * t), sway * w * std::cos(w * t), -sway * w * w * std::sin(w * t), 0.9, 0.0, 0.0};
       in.feet[0] = {x0, 0.0, 0.0, 0.0, 0.0, 0.0};
       in.feet[1] = {x1, 0.0, 0.0, 0.0, 0.0, 0.0};
-      if (step && t > liftoff && t < touchdown) {
-        const double T = touchdown - liftoff, a = M_PI * (t - liftoff) / T;
-        in.feet[1].zeta = 0.05 * std::sin(a) * std::sin(a);
-        in.feet[1].zetad = 0.05 * 2.0 * std::sin(a) * std::cos(a) * M_PI / T;
-        in.feet[1].zetadd = 0.05 * 2.0 * std::cos(2.0 * a) * (M_PI / T) * (M_PI / T);
-      }
-      if (follow && t > follow_liftoff && t < follow_touchdown) {
-        const double T = follow_touchdown - follow_liftoff, a = M_PI * (t - follow_liftoff) / T;
-        in.feet[0].zeta = 0.05 * std::sin(a) * std::sin(a);
-        in.feet[0].zetad = 0.05 * 2.0 * std::sin(a) * std::cos(a) * M_PI / T;
-        in.feet[0].zetadd = 0.05 * 2.0 * std::cos(2.0 * a) * (M_PI / T) * (M_PI / T);
-      }
+      // 5 cm high sin^2 swing of a foot from t_lift to t_land.
+      const auto swing = [t](double t_lift, double t_land, MassMotion& foot) {
+        if (t <= t_lift || t >= t_land) return;
+        const double T = t_land - t_lift, a = M_PI * (t - t_lift) / T;
+        foot.zeta = 0.05 * std::sin(a) * std::sin(a);
+        foot.zetad = 0.05 * 2.0 * std::sin(a) * std::cos(a) * M_PI / T;
+        foot.zetadd = 0.05 * 2.0 * std::cos(2.0 * a) * (M_PI / T) * (M_PI / T);
+      };
+      if (step) swing(liftoff, touchdown, in.feet[1]);
+      if (follow) swing(follow_liftoff, follow_touchdown, in.feet[0]);
       double s, sd, sdd;
       if (follow) {
         quintic_blend(t, std::max(t0, follow_liftoff), follow_touchdown, s, sd, sdd);

@@ -72,7 +72,7 @@ class TouchdownDetector {
   uint32_t swing_step_[2] = {0, 0};
   double load_threshold_n_;
   double drag_threshold_m_;
-  // The landing pose of a swinging foot read once both soles were loaded (update()).
+  // The landing pose of a swinging foot read when it took over the load (update()).
   bool landed_[2] = {false, false};
   bool stance_unloaded_[2] = {false, false};  // the other sole below the threshold since
   Eigen::Vector2d landed_position_[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};

@@ -64,6 +64,8 @@ struct Horizon {
   void reserve(int max_steps);
   /// Sets N (<= the reserved capacity: no allocation); blends are zeroed, motion left as is.
   void set_steps(int n);
+  /// Zeroes both feet's blends (no step modified, no following step moved). No allocation.
+  void clear_blends();
 };
 
 /// Cost weights of (2) (Q, S diagonal over [z, phi, zdot, phidot, dx_b - p, dxdot_b]; R).

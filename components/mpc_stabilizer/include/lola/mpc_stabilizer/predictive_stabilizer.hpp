@@ -167,6 +167,7 @@ class PredictiveStabilizer {
   StabilizerResult previous_;
   pattern::PatternSample sample_;
   bool predict_only_ = false;
+  std::array<bool, 2> equilibrium_{false, false};  // per direction, from equilibrium_torque
 };
 
 }  // namespace lola::mpc_stabilizer
