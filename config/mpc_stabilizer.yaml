@@ -15,6 +15,7 @@ max_foot_height: 0.02          # [m]
 predict_disturbance: false     # keep the observer's disturbance torque over the horizon
 equilibrium_torque: none       # none | sagittal | lateral | both: the model holds the unmodified plan upright (a feed-forward torque; README: walking validation 4.7 -> 1.5, closed loop not better)
 follow_step: false             # the step after the modified one lands moved by Delta L too, as the planner re-anchors it (README: envelope unchanged, walking worse)
+parallel_directions: true      # the lateral direction solved on a second thread beside the sagittal one (same result, ~half the cycle on two free cores)
 time_mode: realtime            # --lockstep / --realtime override it
 period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model

@@ -9,7 +9,8 @@ add_library(lola_mpc
   src/predictive_stabilizer.cpp
   src/prediction_model.cpp)
 target_include_directories(lola_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lola_mpc PUBLIC Eigen3::Eigen lola_config lola_pattern lola_model)
+find_package(Threads REQUIRED)
+target_link_libraries(lola_mpc PUBLIC Eigen3::Eigen lola_config lola_pattern lola_model PRIVATE Threads::Threads)
 lola_target_warnings(lola_mpc)
 
 # lola_mpc_stabilizer: the process (src/node.cpp; README.md lists its ports).

@@ -12,6 +12,35 @@ namespace {
 //   alpha_z = -xdd s + zetadd c + 2 w vb - w^2 a    (p_z'' without the qddot terms)
 // Jacobian of p w.r.t. q: [[0, a], [1, b]], so
 //   M += m [[1, b], [b, x^2 + zeta^2]],  h += m [alpha_z + g, a alpha_x + b (alpha_z + g)].
+// Summed over the masses these need only the mass moments S_v = sum m v (v = x, zeta and their
+// rates), since a, b, va, vb are linear in them at fixed phi, and, with
+//   a c - b s = zeta, a s + b c = -x, a va + b vb = x xd + zeta zetad, a b - b a = 0,
+//   a alpha_x + b alpha_z = xdd zeta - zetadd x + 2 w (x xd + zeta zetad):
+//   M01 = -c S_x - s S_zeta,  M11 = Theta + sum m (x^2 + zeta^2),
+//   h_z = -s S_xdd + c S_zetadd + 2 w (-c S_xd - s S_zetad) - w^2 (-s S_x + c S_zeta) + M g,
+//   h_phi = sum m (xdd zeta - zetadd x) + 2 w sum m (x xd + zeta zetad) + g M01.
+// The sums do not depend on the state, so only these few terms wait for sin/cos: the
+// prediction evaluates M and h this way (about half the arithmetic of summing per mass); the
+// partials below still go mass by mass.
+struct MassMoments {
+  double x = 0.0, zeta = 0.0, xd = 0.0, zetad = 0.0, xdd = 0.0, zetadd = 0.0;
+  double radius2 = 0.0;  // sum m (x^2 + zeta^2)
+  double torque = 0.0;   // sum m (xdd zeta - zetadd x)
+  double coriolis = 0.0;  // sum m (x xd + zeta zetad)
+  void add(double m, const MassMotion& v) {
+    const double mx = m * v.x, mz = m * v.zeta;
+    x += mx;
+    zeta += mz;
+    xd += m * v.xd;
+    zetad += m * v.zetad;
+    xdd += m * v.xdd;
+    zetadd += m * v.zetadd;
+    radius2 += mx * v.x + mz * v.zeta;
+    torque += m * (v.xdd * v.zeta - v.zetadd * v.x);
+    coriolis += mx * v.xd + mz * v.zetad;
+  }
+};
+
 struct MassTerms {
   double a, b, va, vb, ax, az;
 };
@@ -48,24 +77,32 @@ Eigen::Vector2d PredictionModel::evaluate(const Eigen::Vector4d& st, const Model
   const MassMotion* motion[3] = {&in.body, &in.feet[0], &in.feet[1]};
   const double mass[3] = {p_.body_mass, p_.foot_mass, p_.foot_mass};
 
-  // Mass matrix M = [[m00, m01], [m01, m11]] and h, with their partials.
-  double m00 = 0.0, m01 = 0.0, m11 = p_.body_inertia, hz = 0.0, hp = 0.0;
+  // Mass matrix M = [[m00, m01], [m01, m11]] and h from the mass moments (header comment).
+  MassMoments S;
+  for (int j = 0; j < 3; ++j) S.add(mass[j], *motion[j]);
+  const double m00 = mass[0] + mass[1] + mass[2];
+  const double m01 = -c * S.x - s * S.zeta;
+  const double m11 = p_.body_inertia + S.radius2;
+  const double hz = -s * S.xdd + c * S.zetadd + 2.0 * w * (-c * S.xd - s * S.zetad) -
+                    w * w * (-s * S.x + c * S.zeta) + m00 * g;
+  const double hp = S.torque + 2.0 * w * S.coriolis + g * m01;
   MassTerms t[3];
+  for (int i = 0; i < 2; ++i) {  // the feet's terms, for their contacts
+    const MassMotion& f = *motion[1 + i];
+    t[1 + i].a = -f.x * s + f.zeta * c;
+    t[1 + i].b = -f.x * c - f.zeta * s;
+    t[1 + i].va = -f.xd * s + f.zetad * c;
+  }
   // Partials of r = lambda_p + T - h (2 rows) and of M: per variable.
   // State variables: 0 z, 1 phi, 2 zdot, 3 phidot. dM only w.r.t. phi and each x_j.
   Eigen::Matrix<double, 2, 4> dr_state = Eigen::Matrix<double, 2, 4>::Zero();
   Eigen::Matrix<double, 2, 3> dr_mass[3];
   double dm01_dphi = 0.0;
-  for (int j = 0; j < 3; ++j) {
+  for (int j = 0; kPartials && j < 3; ++j) {
     const MassMotion& mm = *motion[j];
     const double m = mass[j];
     t[j] = terms(mm, c, s, w);
     const MassTerms& tj = t[j];
-    m00 += m;
-    m01 += m * tj.b;
-    m11 += m * (mm.x * mm.x + mm.zeta * mm.zeta);
-    hz += m * (tj.az + g);
-    hp += m * (tj.a * tj.ax + tj.b * (tj.az + g));
     if constexpr (kPartials) {
       dm01_dphi += -m * tj.a;
       // d h / d phi: dh_z = -m alpha_x, dh_phi = -m g a.

@@ -1,8 +1,14 @@
 #include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace lola::mpc_stabilizer {
 namespace {
@@ -43,6 +49,74 @@ int horizon_steps(const PredictiveStabilizerConfig& c) {
 }
 
 }  // namespace
+
+// The lateral direction's solve on its own thread while the caller solves the sagittal one.
+// The thread is created with the stabilizer (it inherits the creator's scheduling: a node at
+// --rt-priority N solves both directions at N) and waits on a condition variable between
+// solves: no allocation and no thread creation per solve.
+class PredictiveStabilizer::DirectionThread {
+ public:
+  explicit DirectionThread(PredictiveStabilizer& owner) : owner_(owner), thread_([this] { run(); }) {
+    pthread_setname_np(thread_.native_handle(), "mpc_lateral");
+  }
+  ~DirectionThread() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  DirectionThread(const DirectionThread&) = delete;
+  DirectionThread& operator=(const DirectionThread&) = delete;
+
+  void start() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = true;
+      done_ = false;
+    }
+    wake_.notify_all();
+  }
+  /// Until the lateral solve has finished; rethrows what it threw.
+  void wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [this] { return done_; });
+    if (error_) {
+      std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return pending_ || stop_; });
+      if (stop_) return;
+      pending_ = false;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        owner_.solve_direction(Direction::kLateral);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      error_ = error;
+      done_ = true;
+      wake_.notify_all();
+    }
+  }
+
+  PredictiveStabilizer& owner_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool pending_ = false, done_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts after the members it uses exist
+};
 
 const char* mode_name(StabilizerMode m) {
   switch (m) {
@@ -85,7 +159,10 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
     r->u_step_s = config.euler_step_s;
     for (auto& u : r->u) u.assign(static_cast<std::size_t>(steps_), 0.0);
   }
+  if (config_.parallel_directions) worker_ = std::make_unique<DirectionThread>(*this);
 }
+
+PredictiveStabilizer::~PredictiveStabilizer() = default;
 
 void PredictiveStabilizer::reset() { previous_.valid = false; }
 
@@ -146,151 +223,195 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
     return r;
   }
 
-  // The horizon's motion: one plan evaluation per grid point for both directions.
-  const int n = steps_;
-  for (int k = 0; k <= n; ++k) {
-    plan.evaluate(t_apply + k * h, sample_);
-    for (Direction d : kDirections) {
-      Horizon& H = horizons_[static_cast<std::size_t>(direction_index(d))];
-      ModelInputs& mi = H.motion[static_cast<std::size_t>(k)];
-      mi = model_inputs(sample_, frame, d, masses_, in.foot_offsets);
-      mi.external_torque = config_.predict_disturbance ? in.disturbance[static_cast<std::size_t>(direction_index(d))] : 0.0;
+  // The horizons' motion: one plan evaluation per grid point for both directions (with the
+  // direction thread, each direction evaluates the plan itself, in parallel).
+  if (!worker_) {
+    for (int k = 0; k <= steps_; ++k) {
+      plan.evaluate(t_apply + k * h, sample_);
+      for (Direction d : kDirections) set_motion(d, k, sample_, frame, in);
     }
   }
-  const double ratio = masses_.body() / masses_.total;  // Delta x_com = ratio * Delta x_b
-  const double time_constant = std::sqrt(std::max(plan.com_height_m, 0.1) / 9.81);
-  const double elapsed = previous_.valid ? static_cast<double>(r.apply_tick - std::min(r.apply_tick, previous_.apply_tick)) * tick_s : 0.0;
-  double foot_height = 0.0;
-  for (Direction d : kDirections) {
-    const int di = direction_index(d);
-    const std::size_t du = static_cast<std::size_t>(di);
-    Horizon& H = horizons_[du];
-    MpcSolver& solver = solvers_[du];
-    const PredictionModel& model = solver.model();
-    const Eigen::Vector2d axis = frame.axis(d);
-
-    // Initial state at `tick`, propagated to apply_tick with the executed modification.
-    State x;
-    const double phi = direction_inclination(in.inclination, frame, d);
-    const double phid = direction_inclination(in.inclination_rate, frame, d);
-    double z = in.z[du];
-    if (!std::isfinite(z)) {
-      z = model.parameters().contact_rest_length -
-          model.total_mass() * model.parameters().gravity / (feet_on_ground * model.parameters().contact_stiffness);
-    }
-    x << z, phi, std::isfinite(in.zd[du]) ? in.zd[du] : 0.0, phid, axis.dot(in.com_offset) / ratio,
-        axis.dot(in.com_velocity_offset) / ratio;
-    for (uint64_t tk = in.tick; tk < r.apply_tick; ++tk) {
-      plan.evaluate(plan.time_of(tk), sample_);
-      ModelInputs mi = model_inputs(sample_, frame, d, masses_, in.foot_offsets);
-      const double u = u_at(di, tk);
-      mi.body.x += x[4];
-      mi.body.xd += x[5];
-      mi.body.xdd += u;
-      const Eigen::Vector2d qdd = model.acceleration(x.head<4>(), mi);
-      x.head<2>() += tick_s * x.segment<2>(2);
-      x.segment<2>(2) += tick_s * qdd;
-      x[4] += tick_s * x[5];
-      x[5] += tick_s * u;
-    }
-    H.initial = x;
-    if (equilibrium_[du]) add_equilibrium_torque(model, H);
-
-    // The modified step: the foot's offset blends from where it is to p at the touchdown.
-    double p = 0.0;
-    H.clear_blends();
-    int k1 = n;
-    if (step) {
-      const int side = pattern::foot_index(step->side);
-      H.modified_foot = side;
-      H.offset_start = axis.dot(in.foot_offsets[static_cast<std::size_t>(side)].head<2>());
-      const double t_begin = std::max(t_apply, step->t_liftoff_s);
-      for (int k = 0; k <= n; ++k)
-        quintic_blend(t_apply + k * h, t_begin, step->t_touchdown_s, H.blend[static_cast<std::size_t>(k)],
-                      H.blend_rate[static_cast<std::size_t>(k)], H.blend_acceleration[static_cast<std::size_t>(k)]);
-      if (config_.follow_step && following && following->t_liftoff_s < t_apply + n * h) {
-        for (int k = 0; k <= n; ++k)
-          quintic_blend(t_apply + k * h, following->t_liftoff_s, following->t_touchdown_s,
-                        H.follow_blend[static_cast<std::size_t>(k)], H.follow_blend_rate[static_cast<std::size_t>(k)],
-                        H.follow_blend_acceleration[static_cast<std::size_t>(k)]);
-      }
-      const int td = static_cast<int>(std::lround((step->t_touchdown_s - t_apply) / h));
-      H.touchdown_step = td <= n ? td : -1;
-      k1 = std::min(td, n);
-      if (d == Direction::kSagittal) {
-        H.parameter_min = -config_.max_step_offset;
-        H.parameter_max = config_.max_step_offset;
-      } else if (step->side == pattern::Foot::kLeft) {  // lateral axis points left: outward +
-        H.parameter_min = -config_.max_step_inward;
-        H.parameter_max = config_.max_step_offset;
-      } else {
-        H.parameter_min = -config_.max_step_offset;
-        H.parameter_max = config_.max_step_inward;
-      }
-      if (step->t_touchdown_s - t_apply < config_.freeze_before_touchdown_s) {
-        const double frozen = same_step ? previous_.step_offset[di] : H.offset_start;
-        H.parameter_min = H.parameter_max = frozen;
-      }
-      p = same_step ? previous_.step_offset[di] : H.offset_start;
-    } else {
-      H.modified_foot = -1;
-      H.touchdown_step = -1;
-      H.offset_start = 0.0;
-      H.parameter_min = H.parameter_max = 0.0;
-    }
-
-    std::vector<double>& u = r.u[du];
-    const bool enabled = config_.directions == "both" ||
-                         (config_.directions == "sagittal") == (d == Direction::kSagittal);
-    if (predict_only_ || !enabled) {  // predict(): u = 0, the foot lands where it is going now
-      solver.cost(H, u.data(), H.offset_start);
-      r.step_offset[di] = step && !predict_only_ ? H.offset_start : 0.0;
-      continue;
-    }
-    // Warm start (20): the previous u shifted by the elapsed time, the tail 0.
-    if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
-      const std::vector<double>& up = previous_.u[du];
-      for (int k = 0; k < n; ++k) {
-        const auto j = static_cast<std::size_t>(std::floor((k * h + elapsed) / previous_.u_step_s + 1e-9));
-        u[static_cast<std::size_t>(k)] = j < up.size() ? up[j] : 0.0;
-      }
-    }
-
-    // Delta L^0 from the heuristic (21) on the prediction with the warm start.
-    const bool frozen = H.parameter_min == H.parameter_max;
-    if (step && !frozen && (mode_ == StabilizerMode::kHeuristic || !same_step)) {
-      solver.cost(H, u.data(), H.offset_start);
-      const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
-      const Eigen::Vector2d e = model.com_error(xt.head<4>(), solver.applied_inputs(H, k1, 0.0, H.offset_start));
-      const double dx = e[0] + ratio * xt[4], dv = e[1] + ratio * xt[5];
-      p = config_.heuristic_gain * (dx + time_constant * dv);
-    }
-    p = std::clamp(p, H.parameter_min, H.parameter_max);
-
-    if (mode_ == StabilizerMode::kMpc) {
-      r.stats[du] = solver.solve(H, u.data(), p);
-    } else {
-      r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), p);
-    }
-    r.step_offset[di] = step ? p : 0.0;
-
-    // Gamma's foot rotation and height from the predicted state at the touchdown.
-    if (step) {
-      const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
-      const double phi_t = xt[1];
-      const double foot_x = solver.applied_inputs(H, k1, 0.0, p).feet[static_cast<std::size_t>(H.modified_foot)].x;
-      foot_height += config_.foot_height_gain * foot_x * std::sin(phi_t);
-      const double rot = config_.foot_rotation_gain * phi_t;
-      // Sagittal lean (about +y_T) is undone about y; a lateral lean towards +y_T is a
-      // negative rotation about x_T, undone by a positive one.
-      if (d == Direction::kSagittal) r.foot_rotation[1] = -rot;
-      else r.foot_rotation[0] = rot;
-    }
+  SolveContext& c = context_;
+  c.input = &in;
+  c.plan = &plan;
+  c.frame = frame;
+  c.step = step;
+  c.following = following;
+  c.same_step = same_step;
+  c.feet_on_ground = feet_on_ground;
+  c.t_apply = t_apply;
+  c.ratio = masses_.body() / masses_.total;  // Delta x_com = ratio * Delta x_b
+  c.time_constant = std::sqrt(std::max(plan.com_height_m, 0.1) / 9.81);
+  c.elapsed = previous_.valid ? static_cast<double>(r.apply_tick - std::min(r.apply_tick, previous_.apply_tick)) * tick_s : 0.0;
+  if (worker_) {  // the lateral direction on the worker thread, the sagittal one here
+    worker_->start();
+    solve_direction(Direction::kSagittal);
+    worker_->wait();
+  } else {
+    for (Direction d : kDirections) solve_direction(d);
   }
+  const double foot_height = foot_height_[0] + foot_height_[1];
   r.foot_rotation = r.foot_rotation.cwiseMax(-config_.max_foot_rotation).cwiseMin(config_.max_foot_rotation);
   r.foot_height = std::clamp(foot_height, -config_.max_foot_height, config_.max_foot_height);
   if (!predict_only_) previous_ = r;
   return r;
+}
+
+void PredictiveStabilizer::set_motion(Direction d, int k, const pattern::PatternSample& sample,
+                                      const TFrame& frame, const StabilizerInput& in) {
+  const auto di = static_cast<std::size_t>(direction_index(d));
+  ModelInputs& mi = horizons_[di].motion[static_cast<std::size_t>(k)];
+  mi = model_inputs(sample, frame, d, masses_, in.foot_offsets);
+  mi.external_torque = config_.predict_disturbance ? in.disturbance[di] : 0.0;
+}
+
+void PredictiveStabilizer::solve_direction(Direction d) {
+  const SolveContext& c = context_;
+  const StabilizerInput& in = *c.input;
+  const pattern::WalkingPattern& plan = *c.plan;
+  const TFrame& frame = c.frame;
+  const pattern::Footstep* step = c.step;
+  const pattern::Footstep* following = c.following;
+  const bool same_step = c.same_step;
+  const int feet_on_ground = c.feet_on_ground;
+  const double t_apply = c.t_apply, ratio = c.ratio, time_constant = c.time_constant, elapsed = c.elapsed;
+  const double h = config_.euler_step_s;
+  const double tick_s = pattern::kTickPeriodS;
+  const int n = steps_;
+  StabilizerResult& r = result_;
+  const int di = direction_index(d);
+  const std::size_t du = static_cast<std::size_t>(di);
+  foot_height_[du] = 0.0;
+  Horizon& H = horizons_[du];
+  MpcSolver& solver = solvers_[du];
+  const PredictionModel& model = solver.model();
+  const Eigen::Vector2d axis = frame.axis(d);
+
+  if (worker_) {
+    for (int k = 0; k <= n; ++k) {
+      plan.evaluate(t_apply + k * h, direction_samples_[du]);
+      set_motion(d, k, direction_samples_[du], frame, in);
+    }
+  }
+
+  // Initial state at `tick`, propagated to apply_tick with the executed modification.
+  State x;
+  const double phi = direction_inclination(in.inclination, frame, d);
+  const double phid = direction_inclination(in.inclination_rate, frame, d);
+  double z = in.z[du];
+  if (!std::isfinite(z)) {
+    z = model.parameters().contact_rest_length -
+        model.total_mass() * model.parameters().gravity / (feet_on_ground * model.parameters().contact_stiffness);
+  }
+  x << z, phi, std::isfinite(in.zd[du]) ? in.zd[du] : 0.0, phid, axis.dot(in.com_offset) / ratio,
+      axis.dot(in.com_velocity_offset) / ratio;
+  for (uint64_t tk = in.tick; tk < r.apply_tick; ++tk) {
+    pattern::PatternSample& sample = direction_samples_[du];
+    plan.evaluate(plan.time_of(tk), sample);
+    ModelInputs mi = model_inputs(sample, frame, d, masses_, in.foot_offsets);
+    const double u = u_at(di, tk);
+    mi.body.x += x[4];
+    mi.body.xd += x[5];
+    mi.body.xdd += u;
+    const Eigen::Vector2d qdd = model.acceleration(x.head<4>(), mi);
+    x.head<2>() += tick_s * x.segment<2>(2);
+    x.segment<2>(2) += tick_s * qdd;
+    x[4] += tick_s * x[5];
+    x[5] += tick_s * u;
+  }
+  H.initial = x;
+  if (equilibrium_[du]) add_equilibrium_torque(model, H);
+
+  // The modified step: the foot's offset blends from where it is to p at the touchdown.
+  double p = 0.0;
+  H.clear_blends();
+  int k1 = n;
+  if (step) {
+    const int side = pattern::foot_index(step->side);
+    H.modified_foot = side;
+    H.offset_start = axis.dot(in.foot_offsets[static_cast<std::size_t>(side)].head<2>());
+    const double t_begin = std::max(t_apply, step->t_liftoff_s);
+    for (int k = 0; k <= n; ++k)
+      quintic_blend(t_apply + k * h, t_begin, step->t_touchdown_s, H.blend[static_cast<std::size_t>(k)],
+                    H.blend_rate[static_cast<std::size_t>(k)], H.blend_acceleration[static_cast<std::size_t>(k)]);
+    if (config_.follow_step && following && following->t_liftoff_s < t_apply + n * h) {
+      for (int k = 0; k <= n; ++k)
+        quintic_blend(t_apply + k * h, following->t_liftoff_s, following->t_touchdown_s,
+                      H.follow_blend[static_cast<std::size_t>(k)], H.follow_blend_rate[static_cast<std::size_t>(k)],
+                      H.follow_blend_acceleration[static_cast<std::size_t>(k)]);
+    }
+    const int td = static_cast<int>(std::lround((step->t_touchdown_s - t_apply) / h));
+    H.touchdown_step = td <= n ? td : -1;
+    k1 = std::min(td, n);
+    if (d == Direction::kSagittal) {
+      H.parameter_min = -config_.max_step_offset;
+      H.parameter_max = config_.max_step_offset;
+    } else if (step->side == pattern::Foot::kLeft) {  // lateral axis points left: outward +
+      H.parameter_min = -config_.max_step_inward;
+      H.parameter_max = config_.max_step_offset;
+    } else {
+      H.parameter_min = -config_.max_step_offset;
+      H.parameter_max = config_.max_step_inward;
+    }
+    if (step->t_touchdown_s - t_apply < config_.freeze_before_touchdown_s) {
+      const double frozen = same_step ? previous_.step_offset[di] : H.offset_start;
+      H.parameter_min = H.parameter_max = frozen;
+    }
+    p = same_step ? previous_.step_offset[di] : H.offset_start;
+  } else {
+    H.modified_foot = -1;
+    H.touchdown_step = -1;
+    H.offset_start = 0.0;
+    H.parameter_min = H.parameter_max = 0.0;
+  }
+
+  std::vector<double>& u = r.u[du];
+  const bool enabled = config_.directions == "both" ||
+                       (config_.directions == "sagittal") == (d == Direction::kSagittal);
+  if (predict_only_ || !enabled) {  // predict(): u = 0, the foot lands where it is going now
+    solver.cost(H, u.data(), H.offset_start);
+    r.step_offset[di] = step && !predict_only_ ? H.offset_start : 0.0;
+    return;
+  }
+  // Warm start (20): the previous u shifted by the elapsed time, the tail 0.
+  if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
+    const std::vector<double>& up = previous_.u[du];
+    for (int k = 0; k < n; ++k) {
+      const auto j = static_cast<std::size_t>(std::floor((k * h + elapsed) / previous_.u_step_s + 1e-9));
+      u[static_cast<std::size_t>(k)] = j < up.size() ? up[j] : 0.0;
+    }
+  }
+
+  // Delta L^0 from the heuristic (21) on the prediction with the warm start.
+  const bool frozen = H.parameter_min == H.parameter_max;
+  if (step && !frozen && (mode_ == StabilizerMode::kHeuristic || !same_step)) {
+    solver.cost(H, u.data(), H.offset_start);
+    const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
+    const Eigen::Vector2d e = model.com_error(xt.head<4>(), solver.applied_inputs(H, k1, 0.0, H.offset_start));
+    const double dx = e[0] + ratio * xt[4], dv = e[1] + ratio * xt[5];
+    p = config_.heuristic_gain * (dx + time_constant * dv);
+  }
+  p = std::clamp(p, H.parameter_min, H.parameter_max);
+
+  if (mode_ == StabilizerMode::kMpc) {
+    r.stats[du] = solver.solve(H, u.data(), p);
+  } else {
+    r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), p);
+  }
+  r.step_offset[di] = step ? p : 0.0;
+
+  // Gamma's foot rotation and height from the predicted state at the touchdown.
+  if (step) {
+    const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
+    const double phi_t = xt[1];
+    const double foot_x = solver.applied_inputs(H, k1, 0.0, p).feet[static_cast<std::size_t>(H.modified_foot)].x;
+    foot_height_[du] = config_.foot_height_gain * foot_x * std::sin(phi_t);
+    const double rot = config_.foot_rotation_gain * phi_t;
+    // Sagittal lean (about +y_T) is undone about y; a lateral lean towards +y_T is a
+    // negative rotation about x_T, undone by a positive one.
+    if (d == Direction::kSagittal) r.foot_rotation[1] = -rot;
+    else r.foot_rotation[0] = rot;
+  }
 }
 
 void PredictiveStabilizer::predict(const StabilizerInput& input, const pattern::WalkingPattern& plan) {

@@ -185,6 +185,37 @@ TEST(PredictiveStabilizer, TheNextSolveOfTheSameStepStartsWarm) {
   }
 }
 
+// parallel_directions solves the lateral direction on a second thread: the directions share
+// nothing but the inputs, so the results are the same bit for bit as solving one after the
+// other, over solves that cross steps (new Delta L^0, warm starts, the freeze).
+TEST(PredictiveStabilizer, SolvingTheDirectionsInParallelGivesTheSameResult) {
+  const SteppingInPlace s;
+  for (const std::string mode : {"mpc", "heuristic"}) {
+    SCOPED_TRACE(mode);
+    PredictiveStabilizerConfig c = s.config.algorithm;
+    c.mode = mode;
+    c.parallel_directions = false;
+    PredictiveStabilizer serial(c, s.masses);
+    c.parallel_directions = true;
+    PredictiveStabilizer parallel(c, s.masses);
+    const uint64_t first = s.tick_in_swing(0.0);
+    for (uint64_t tick = first; tick < first + 2400; tick += 20) {
+      const double t = static_cast<double>(tick) * 1e-3;
+      const StabilizerInput in = leaning(tick, 0.3 * std::sin(3.0 * t), 0.2 * std::cos(2.0 * t));
+      const StabilizerResult& a = serial.solve(in, s.plan);
+      const StabilizerResult& b = parallel.solve(in, s.plan);
+      ASSERT_EQ(a.step_offset, b.step_offset) << "tick " << tick;
+      ASSERT_EQ(a.foot_rotation, b.foot_rotation) << "tick " << tick;
+      ASSERT_EQ(a.foot_height, b.foot_height) << "tick " << tick;
+      for (std::size_t d = 0; d < 2; ++d) {
+        ASSERT_EQ(a.u[d], b.u[d]) << "tick " << tick << " direction " << d;
+        ASSERT_EQ(a.stats[d].final_cost, b.stats[d].final_cost) << "tick " << tick;
+        ASSERT_EQ(a.stats[d].iterations, b.stats[d].iterations) << "tick " << tick;
+      }
+    }
+  }
+}
+
 TEST(PredictiveStabilizer, ASolveAllocatesNothing) {
   const SteppingInPlace s;
   PredictiveStabilizer stabilizer = s.make("mpc");

@@ -249,7 +249,8 @@ int run(const Files& files) {
     csv << "tick,phi_x,phi_y,true_phi_x,true_phi_y,com_x,com_y,com_z,plan_com_x,plan_com_y,"
            "exec_com_x,exec_com_y,left_x,left_y,left_z,right_x,right_y,right_z,plan_left_z,"
            "plan_right_z,fz_l,fz_r,tau_l_x,tau_l_y,tau_r_x,tau_r_y,dT_x,dT_y,cop_d_x,cop_d_y,"
-           "rot_l_x,rot_l_y,rot_r_x,rot_r_y,height,fallen,zmp_x,zmp_y,cop_x,cop_y,place_l_x,place_l_y,place_l_z,place_r_x,place_r_y,place_r_z\n";
+           "rot_l_x,rot_l_y,rot_r_x,rot_r_y,height,fallen,zmp_x,zmp_y,cop_x,cop_y,place_l_x,place_l_y,place_l_z,place_r_x,place_r_y,place_r_z,"
+           "exec_left_x,exec_left_y,exec_left_z,exec_right_x,exec_right_y,exec_right_z\n";
   }
   hal::DeviceSample device;
   hal::SensorSample sensors;
@@ -465,7 +466,8 @@ int run(const Files& files) {
       std::snprintf(line, sizeof line,
                     "%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                     "%.5f,%.5f,%.5f,%.5f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,"
-                    "%.4f,%.4f,%.5f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+                    "%.4f,%.4f,%.5f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
+                    "%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
                     static_cast<unsigned long long>(k + 1), input.inclination.x(), input.inclination.y(),
                     truth.inclination.x(), truth.inclination.y(), truth.com.x(), truth.com.y(),
                     truth.com.z(), sample.com_position.x(), sample.com_position.y(), ex.com_position.x(),
@@ -482,7 +484,9 @@ int run(const Files& files) {
                     st.feet[1].rotation.y(), st.feet[0].height - st.feet[1].height,
                     truth.fallen ? 1 : 0, st.ideal_zmp.x(), st.ideal_zmp.y(), cop.x(), cop.y(),
                     st.feet[0].placement.x(), st.feet[0].placement.y(), st.feet[0].placement.z(),
-                    st.feet[1].placement.x(), st.feet[1].placement.y(), st.feet[1].placement.z());
+                    st.feet[1].placement.x(), st.feet[1].placement.y(), st.feet[1].placement.z(),
+                    ex.feet[0].position.x(), ex.feet[0].position.y(), ex.feet[0].position.z(),
+                    ex.feet[1].position.x(), ex.feet[1].position.y(), ex.feet[1].position.z());
       csv << line;
     }
     if (fall_time && static_cast<double>(k) * pattern::kTickPeriodS > *fall_time + 0.5) break;

@@ -24,12 +24,15 @@
 // max_step_inward (the feet never cross).
 // Frames: Delta L, u and Delta c are in the T frame (frame_yaw); the executed modification and
 // the foot offsets the input carries are in the world.
-// No allocation in solve() after construction.
+// No allocation in solve() after construction. With parallel_directions the lateral
+// direction runs on a thread of its own (created with the stabilizer), the sagittal one on the
+// caller's.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,6 +70,10 @@ struct PredictiveStabilizerConfig {
   // The other foot's next step lands moved by Delta L as well (the planner re-anchors it at
   // the moved foot), when it is in the horizon; false: it lands as planned.
   bool follow_step = false;
+  // The lateral direction solved on a second thread while the caller solves the sagittal one
+  // (the directions are independent: the same result either way, in about half the time on
+  // two free cores).
+  bool parallel_directions = true;
   ModelParameters sagittal;
   ModelParameters lateral;
   CostWeights weights;
@@ -90,6 +97,7 @@ struct PredictiveStabilizerConfig {
     v.choice("equilibrium_torque", equilibrium_torque, {"none", "sagittal", "lateral", "both"},
              "directions whose model holds the unmodified plan upright");
     v.field("follow_step", follow_step, "the step after the modified one moves with it");
+    v.field("parallel_directions", parallel_directions, "the lateral direction on a second thread");
     v.section("sagittal", sagittal, "prediction model, x direction");
     v.section("lateral", lateral, "prediction model, y direction");
     v.section("weights", weights, "cost (2)");
@@ -131,6 +139,9 @@ class PredictiveStabilizer {
  public:
   /// Throws std::invalid_argument for a bad mode or horizon.
   PredictiveStabilizer(const PredictiveStabilizerConfig& config, const MassSplit& masses);
+  ~PredictiveStabilizer();
+  PredictiveStabilizer(const PredictiveStabilizer&) = delete;  // the direction thread holds this
+  PredictiveStabilizer& operator=(const PredictiveStabilizer&) = delete;
 
   /// One solve from `input` on `plan` (module comment). Returns the result (also kept).
   const StabilizerResult& solve(const StabilizerInput& input, const pattern::WalkingPattern& plan);
@@ -156,6 +167,27 @@ class PredictiveStabilizer {
 
  private:
   double u_at(int d, uint64_t tick) const;
+  // Step 4-5 of one direction of the solve in context_ (module comment).
+  void solve_direction(Direction d);
+  // Grid point k of direction d's horizon motion from the plan sampled there.
+  void set_motion(Direction d, int k, const pattern::PatternSample& sample, const TFrame& frame,
+                  const StabilizerInput& in);
+
+  // What solve() decides once for both directions.
+  struct SolveContext {
+    const StabilizerInput* input = nullptr;
+    const pattern::WalkingPattern* plan = nullptr;
+    TFrame frame;
+    const pattern::Footstep* step = nullptr;       // the step to modify, or none
+    const pattern::Footstep* following = nullptr;  // the other foot's step after it
+    bool same_step = false;                        // the last solve modified the same step
+    int feet_on_ground = 2;
+    double t_apply = 0.0;        // plan time of apply_tick [s]
+    double ratio = 1.0;          // Delta x_com / Delta x_b [-]
+    double time_constant = 0.3;  // sqrt(h / g) of the heuristic (21) [s]
+    double elapsed = 0.0;        // since the previous solve's apply_tick [s]
+  };
+  class DirectionThread;
 
   PredictiveStabilizerConfig config_;
   MassSplit masses_;
@@ -166,8 +198,12 @@ class PredictiveStabilizer {
   StabilizerResult result_;
   StabilizerResult previous_;
   pattern::PatternSample sample_;
+  std::array<pattern::PatternSample, 2> direction_samples_;  // per direction (two threads)
+  std::array<double, 2> foot_height_{0.0, 0.0};  // each direction's share of Delta z [m]
+  SolveContext context_;
   bool predict_only_ = false;
   std::array<bool, 2> equilibrium_{false, false};  // per direction, from equilibrium_torque
+  std::unique_ptr<DirectionThread> worker_;  // parallel_directions; last: it uses the rest
 };
 
 }  // namespace lola::mpc_stabilizer
