@@ -42,6 +42,7 @@ MpcSolver::MpcSolver(const ModelParameters& model, const CostWeights& weights,
   const std::size_t n = static_cast<std::size_t>(max_steps);
   x_.resize(n + 1);
   partials_.resize(n);
+  x_best_.resize(n + 1);
   for (auto* v : {&g_u_, &pg_u_, &s_u_, &u_try_, &u_best_}) v->assign(n, 0.0);
 }
 
@@ -202,6 +203,9 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
   };
   double pg_p = 0.0;
   double norm2 = projected(pg_p);
+  // x_ holds the trajectory of (u, p) (the gradient's prediction), or x_best_ holds it (the
+  // accepted trial's, swapped there): the result's trajectory without predicting it again.
+  bool x_is_iterate = true;
   const double norm2_initial = norm2;
   stats.initial_gradient_norm = std::sqrt(norm2);
   stats.final_gradient_norm = stats.initial_gradient_norm;
@@ -254,12 +258,14 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
     double p_try = p;
     const double j_t = trial(horizon, u, p, s, s_p, alpha, u_try_.data(), p_try);
     bool found = false;
+    x_is_iterate = false;
     if (sufficient(j_t, u_try_.data(), p_try)) {
       std::copy(u_try_.begin(), u_try_.begin() + n, best);
       p_best = p_try;
       j_best = j_t;
       alpha_used = alpha;
       found = true;
+      x_.swap(x_best_);
     }
     const double curvature = j_t - j - slope * alpha;
     if (curvature > 0.0) {
@@ -271,6 +277,7 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
         j_best = j_q;
         alpha_used = alpha_q;
         found = true;
+        x_.swap(x_best_);
       }
       if (!found) alpha = std::min(alpha, alpha_q);
     }
@@ -283,6 +290,7 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
         j_best = j_b;
         alpha_used = alpha;
         found = true;
+        x_.swap(x_best_);
       }
     }
     if (!found) break;  // no decrease along s: keep the last iterate
@@ -293,6 +301,8 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
     j = j_best;
     ++stats.iterations;
     norm2_prev = norm2;
+    x_.swap(x_best_);  // the accepted trial's trajectory
+    x_is_iterate = true;
     if (it + 1 < iterations) {
       j = gradient(horizon, u, p, g, g_p);
       if (!has_p) g_p = 0.0;
@@ -301,8 +311,8 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
     }
   }
   stats.final_cost = j;
-  // Leave the trajectory of the result in x_ (the line search's last trial may differ).
-  cost(horizon, u, p);
+  // Leave the trajectory of the result in x_ (after a failed line search x_ holds a trial's).
+  if (!x_is_iterate) cost(horizon, u, p);
   return stats;
 }
 

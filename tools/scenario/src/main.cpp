@@ -43,23 +43,29 @@ using lola::scenario::ScenarioConfig;
 constexpr double kTickS = 0.001;
 constexpr int kExitCriteriaFailed = 4;
 
-/// The time from the arrival of one topic's sample of tick k to another topic's sample of
-/// tick k + `offset`, both as this process receives them: device/state k -> device/command
-/// k+1 (the loop latency, offset 1), estimate k -> stabilizer k (the MPC cycle over the bus,
-/// offset 0). A consumer of both topics sees it as the controllers do, up to its own delivery.
+/// The time from one topic's sample of tick k to another topic's sample of tick k + `offset`:
+/// device/state k -> device/command k+1 (the loop latency, offset 1: both as this process
+/// receives them, a consumer's view up to its own delivery), estimate k -> stabilizer k (the
+/// MPC cycle over the bus, offset 0: from the observer's write of the estimate to the
+/// mpc_stabilizer's write of its output, both DDS source timestamps of one host's clock: the
+/// hop to the mpc_stabilizer, its wake-up, the solve and the write; not this process's own
+/// receipt of the two, which lags on a loaded machine and hid the solve). Each pair in one
+/// clock.
 class ArrivalLatency {
  public:
-  explicit ArrivalLatency(uint64_t offset, std::size_t capacity) : offset_(offset) { samples_.reserve(capacity); }
-  void first(uint64_t tick) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    arrivals_[tick % arrivals_.size()] = {tick, lola::bus::monotonic_ns()};
+  explicit ArrivalLatency(uint64_t offset, std::size_t capacity) : offset_(offset) {
+    samples_.reserve(capacity);
+    arrivals_.fill({kNone, 0});
   }
-  void second(uint64_t tick) {
-    const int64_t now = lola::bus::monotonic_ns();
+  void first(uint64_t tick, int64_t t_ns) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (tick < offset_ || (offset_ > 0 && tick == 0)) return;
+    arrivals_[tick % arrivals_.size()] = {tick, t_ns};
+  }
+  void second(uint64_t tick, int64_t t_ns) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (tick < offset_) return;
     const auto& a = arrivals_[(tick - offset_) % arrivals_.size()];
-    if (a.first == tick - offset_ && samples_.size() < samples_.capacity()) samples_.push_back(now - a.second);
+    if (a.first == tick - offset_ && samples_.size() < samples_.capacity()) samples_.push_back(t_ns - a.second);
   }
   lola::scenario::Percentiles summary_us() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -67,6 +73,7 @@ class ArrivalLatency {
   }
 
  private:
+  static constexpr uint64_t kNone = ~uint64_t{0};  // no sample in this slot yet
   uint64_t offset_;
   std::mutex mutex_;
   std::array<std::pair<uint64_t, int64_t>, 4096> arrivals_{};
@@ -148,16 +155,18 @@ class ScenarioPlayer {
                   }),
         state_(ctx.participant(), lola::bus::topics::kDeviceState,
                [this](const lola_msgs::msg::DeviceState& m) {
-                 latency_.first(m.tick());
+                 latency_.first(m.tick(), lola::bus::monotonic_ns());
                  commands_missed_.store(m.commands_missed());
                }),
         command_(ctx.participant(), lola::bus::topics::kDeviceCommand,
-                 [this](const lola_msgs::msg::JointCommand& m) { latency_.second(m.tick()); }),
+                 [this](const lola_msgs::msg::JointCommand& m) { latency_.second(m.tick(), lola::bus::monotonic_ns()); }),
         estimate_(ctx.participant(), lola::bus::topics::kEstimate,
-                  [this](const lola_msgs::msg::InclinationEstimate& m) { mpc_cycle_.first(m.tick()); }),
+                  [this](const lola_msgs::msg::InclinationEstimate& m) {
+                    mpc_cycle_.first(m.tick(), estimate_.source_timestamp_ns());
+                  }),
         stabilizer_(ctx.participant(), lola::bus::topics::kStabilizer,
                     [this](const lola_msgs::msg::StabilizerOutput& m) {
-                      mpc_cycle_.second(m.tick());
+                      mpc_cycle_.second(m.tick(), stabilizer_.source_timestamp_ns());
                       solve_times_.add(m.solve_time_ms());
                     }) {
     ctx.health().watch("truth", truth_.counters());

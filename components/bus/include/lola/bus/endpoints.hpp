@@ -225,6 +225,9 @@ class CallbackReader {
 
   const EndpointCounters& counters() const { return counters_; }
   int matched() const { return counters_.matched.load(); }
+  /// Inside the callback: when the writer wrote the sample being delivered (its DDS source
+  /// timestamp, CLOCK_REALTIME) [ns]. A latency from another process's write to now.
+  int64_t source_timestamp_ns() const { return listener_.source_ns(); }
 
  private:
   class Listener : public CountingReaderListener {
@@ -235,13 +238,17 @@ class CallbackReader {
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&scratch_, &info) ==
              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) callback_(scratch_);
+        if (!info.valid_data) continue;
+        source_ns_ = info.source_timestamp.to_ns();
+        callback_(scratch_);
       }
     }
+    int64_t source_ns() const { return source_ns_; }
 
    private:
     Callback callback_;
-    Message scratch_{};  // only the middleware's receive thread touches it
+    Message scratch_{};    // only the middleware's receive thread touches it
+    int64_t source_ns_ = 0;  // of the sample in the callback
   };
 
   Participant& participant_;

@@ -163,6 +163,7 @@ class MpcSolver {
   SolverConfig config_;
   int capacity_;
   std::vector<State> x_;               // N + 1
+  std::vector<State> x_best_;          // N + 1: the best line-search trial's trajectory
   std::vector<ModelPartials> partials_;  // N
   std::vector<double> g_u_, pg_u_, s_u_, u_try_, u_best_;
   std::vector<double> psi_scratch_;
