@@ -16,6 +16,12 @@ predict_disturbance: false     # keep the observer's disturbance torque over the
 equilibrium_torque: none       # none | sagittal | lateral | both: the model holds the unmodified plan upright (a feed-forward torque; README: walking validation 4.7 -> 1.5, closed loop not better)
 follow_step: false             # the step after the modified one lands moved by Delta L too, as the planner re-anchors it (README: envelope unchanged, walking worse)
 parallel_directions: true      # the lateral direction solved on a second thread beside the sagittal one (same result, ~half the cycle on two free cores)
+u_gate:                        # when u may act (README "Walking with the stabilizer": walking, the model's prediction error alone holds u at its bound until the robot falls)
+  mode: walking                # never | walking (while the plan strides) | always: u's bound opens with the measured lean
+  lean_begin_rad: 0.035        # |phi + rate_time_s phidot| where u's bound starts to open [rad] (2 deg)
+  lean_full_rad: 0.07          # fully open [rad] (4 deg)
+  rate_time_s: 0.1             # [s]
+  walking_stride_m: 0.05       # the plan walks if the modified step and its foot's next one are farther apart [m]
 time_mode: realtime            # --lockstep / --realtime override it
 period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model

@@ -155,8 +155,13 @@ double MpcSolver::gradient(const Horizon& horizon, const double* u, double p, do
   return j;
 }
 
+double MpcSolver::u_bound(const Horizon& horizon) const {
+  return horizon.u_max < 0.0 ? config_.u_max : std::min(horizon.u_max, config_.u_max);
+}
+
 void MpcSolver::project(const Horizon& horizon, double* u, double& p) const {
-  for (int k = 0; k < horizon.steps; ++k) u[k] = std::clamp(u[k], -config_.u_max, config_.u_max);
+  const double u_max = u_bound(horizon);
+  for (int k = 0; k < horizon.steps; ++k) u[k] = std::clamp(u[k], -u_max, u_max);
   p = std::clamp(p, horizon.parameter_min, horizon.parameter_max);
 }
 
@@ -174,6 +179,7 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
   const double h = horizon.step_s;
   const double wp = config_.parameter_weight;
   const bool has_p = horizon.modified_foot >= 0 && horizon.parameter_max > horizon.parameter_min;
+  const double u_max = u_bound(horizon);
   if (!has_p) p = std::clamp(p, horizon.parameter_min, horizon.parameter_max);
   project(horizon, u, p);
   double* g = g_u_.data();
@@ -191,7 +197,7 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
     double norm2 = 0.0;
     for (int k = 0; k < n; ++k) {
       double gk = g[k] / h;
-      if ((u[k] >= config_.u_max && gk < 0.0) || (u[k] <= -config_.u_max && gk > 0.0)) gk = 0.0;
+      if ((u[k] >= u_max && gk < 0.0) || (u[k] <= -u_max && gk > 0.0)) gk = 0.0;
       pg[k] = gk;
       norm2 += h * gk * gk;
     }
@@ -219,7 +225,7 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
     double slope = 0.0;
     for (int k = 0; k < n; ++k) {
       double d = -pg[k] + beta * s[k];
-      if ((u[k] >= config_.u_max && d > 0.0) || (u[k] <= -config_.u_max && d < 0.0)) d = 0.0;
+      if ((u[k] >= u_max && d > 0.0) || (u[k] <= -u_max && d < 0.0)) d = 0.0;
       s[k] = d;
       slope += g[k] * d;
     }

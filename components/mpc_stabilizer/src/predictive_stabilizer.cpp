@@ -148,6 +148,9 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
                                 " kg, m_f = " + std::to_string(masses.foot) + " kg leaves no body mass");
   if (!parse_mode(config.mode, mode_))
     throw std::invalid_argument("mpc_stabilizer: unknown mode '" + config.mode + "'");
+  if (!(config.u_gate.lean_full_rad > config.u_gate.lean_begin_rad))
+    throw std::invalid_argument("mpc_stabilizer: u_gate.lean_full_rad (" + std::to_string(config.u_gate.lean_full_rad) +
+                                ") must be above u_gate.lean_begin_rad (" + std::to_string(config.u_gate.lean_begin_rad) + ")");
   const std::string& eq = config.equilibrium_torque;
   equilibrium_ = {eq == "both" || eq == "sagittal", eq == "both" || eq == "lateral"};
   for (Horizon& h : horizons_) {
@@ -240,6 +243,7 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
   c.same_step = same_step;
   c.feet_on_ground = feet_on_ground;
   c.t_apply = t_apply;
+  c.walking = plan_walks(plan, step, config_.u_gate.walking_stride_m);
   c.ratio = masses_.body() / masses_.total;  // Delta x_com = ratio * Delta x_b
   c.time_constant = std::sqrt(std::max(plan.com_height_m, 0.1) / 9.81);
   c.elapsed = previous_.valid ? static_cast<double>(r.apply_tick - std::min(r.apply_tick, previous_.apply_tick)) * tick_s : 0.0;
@@ -263,6 +267,31 @@ void PredictiveStabilizer::set_motion(Direction d, int k, const pattern::Pattern
   ModelInputs& mi = horizons_[di].motion[static_cast<std::size_t>(k)];
   mi = model_inputs(sample, frame, d, masses_, in.foot_offsets);
   mi.external_torque = config_.predict_disturbance ? in.disturbance[di] : 0.0;
+}
+
+bool PredictiveStabilizer::plan_walks(const pattern::WalkingPattern& plan, const pattern::Footstep* step,
+                                      double stride_m) {
+  if (!step) return false;
+  // From the modified step to its foot's next one: the stride the gait plans (0 stepping in
+  // place, also in the plans re-anchored after a push; 2 x 0.24 m at 0.3 m/s).
+  for (const pattern::Footstep& s : plan.footsteps)
+    if (s.side == step->side && s.t_touchdown_s > step->t_touchdown_s)
+      return (s.position.head<2>() - step->position.head<2>()).norm() > stride_m;
+  return false;
+}
+
+double PredictiveStabilizer::u_gate(Direction d, double phi, double phid) {
+  const UGateConfig& g = config_.u_gate;
+  double& level = u_gate_level_[static_cast<std::size_t>(direction_index(d))];
+  const bool gated = g.mode == "always" || (g.mode == "walking" && context_.walking);
+  if (!gated) {
+    level = 1.0;
+    return -1.0;  // the config's bound
+  }
+  const double lean = std::abs(phi + g.rate_time_s * phid);
+  const double x = std::clamp((lean - g.lean_begin_rad) / (g.lean_full_rad - g.lean_begin_rad), 0.0, 1.0);
+  level = x * x * (3.0 - 2.0 * x);
+  return level * config_.solver.u_max;
 }
 
 void PredictiveStabilizer::solve_direction(Direction d) {
@@ -394,6 +423,7 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   p = std::clamp(p, H.parameter_min, H.parameter_max);
 
   if (mode_ == StabilizerMode::kMpc) {
+    H.u_max = u_gate(d, phi, phid);
     r.stats[du] = solver.solve(H, u.data(), p);
   } else {
     r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), p);

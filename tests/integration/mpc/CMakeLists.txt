@@ -31,3 +31,10 @@ add_test(NAME mpc.fig7_horizon_ordering
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fig7_order_test.py
                  $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/fig7_push.yaml)
 set_tests_properties(mpc.fig7_horizon_ordering PROPERTIES LABELS integration TIMEOUT 300)
+
+# Walking 20 s at 0.3 m/s with mpc (config/scenarios/walk_forward.yaml, seeds 1-3): no fall,
+# |inclination| < 5 deg (lola_closed_loop, ~5 s). It fell after 5-8 s before u_gate.
+add_test(NAME mpc.walks_with_the_stabilizer
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/walk_mpc_test.py
+                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/walk_forward.yaml)
+set_tests_properties(mpc.walks_with_the_stabilizer PROPERTIES LABELS integration TIMEOUT 300)

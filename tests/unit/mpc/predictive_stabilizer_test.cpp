@@ -185,6 +185,63 @@ TEST(PredictiveStabilizer, TheNextSolveOfTheSameStepStartsWarm) {
   }
 }
 
+// While the plan walks, u's bound opens only with the measured lean (u_gate): undisturbed it
+// stays 0, which ungated (mode never) it is not: the model's walking prediction alone drives
+// u; a lean past lean_begin opens it within the bound. Stepping in place u is never gated.
+TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
+  SteppingInPlace s;
+  s.plan = [&s] {
+    planner::Planner p(planner::PlannerConfig{}, planner::nominal_stance(s.robot));
+    p.start(0);
+    planner::Command c;
+    c.mode = planner::Command::Mode::kWalk;
+    c.velocity.vx = 0.3;
+    p.command(c, 0);
+    return p.pattern();
+  }();
+  // A step in the middle of the walk, its swing just begun.
+  ASSERT_GE(s.plan.footsteps.size(), 6u);
+  const pattern::Footstep& step = s.plan.footsteps.at(3);
+  const auto tick = static_cast<uint64_t>(
+      std::lround((step.t_liftoff_s + 0.1 * (step.t_touchdown_s - step.t_liftoff_s)) * 1000.0));
+  auto any_u = [](const StabilizerResult& r) {
+    for (const auto& u : r.u)
+      for (const double v : u)
+        if (v != 0.0) return true;
+    return false;
+  };
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.u_gate.mode = "walking";
+  {
+    PredictiveStabilizer gated(c, s.masses);
+    const StabilizerResult& r = gated.solve(leaning(tick, 0.0, 0.0), s.plan);
+    ASSERT_TRUE(r.has_step);
+    EXPECT_EQ(r.step_index, step.index);
+    EXPECT_FALSE(any_u(r)) << "undisturbed walking: u stays closed";
+  }
+  {
+    PredictiveStabilizer gated(c, s.masses);
+    // lean = 0.1 s x 0.6 rad/s = 0.06 rad, between lean_begin and lean_full.
+    const StabilizerResult& r = gated.solve(leaning(tick, 0.6, 0.0), s.plan);
+    EXPECT_GT(std::abs(r.u[0].front()), 0.0) << "a forward lean opens the sagittal u";
+    for (const double v : r.u[0]) EXPECT_LT(std::abs(v), c.solver.u_max);
+    EXPECT_FALSE(std::any_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v != 0.0; }))
+        << "the lateral u stays closed: no lean there";
+  }
+  c.u_gate.mode = "never";
+  PredictiveStabilizer ungated(c, s.masses);
+  EXPECT_TRUE(any_u(ungated.solve(leaning(tick, 0.0, 0.0), s.plan)))
+      << "ungated, the walking plan alone moves u (what the gate is for)";
+}
+
+TEST(PredictiveStabilizer, AGateThatNeverOpensIsRefused) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.u_gate.lean_full_rad = c.u_gate.lean_begin_rad;
+  EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
+}
+
 // parallel_directions solves the lateral direction on a second thread: the directions share
 // nothing but the inputs, so the results are the same bit for bit as solving one after the
 // other, over solves that cross steps (new Delta L^0, warm starts, the freeze).

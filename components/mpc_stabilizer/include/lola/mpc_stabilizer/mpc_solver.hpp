@@ -59,6 +59,8 @@ struct Horizon {
   State initial = State::Zero();      // x_0
   double parameter_min = -0.2;        // P [m]
   double parameter_max = 0.2;
+  // U of this horizon: |u| <= min(u_max, SolverConfig::u_max); negative: the config's [m/s^2].
+  double u_max = -1.0;
 
   /// Allocates the arrays for up to `max_steps` steps.
   void reserve(int max_steps);
@@ -154,6 +156,7 @@ class MpcSolver {
  private:
   template <bool kGradient>
   double forward(const Horizon& horizon, const double* u, double p);
+  double u_bound(const Horizon& horizon) const;  // U's |u| limit for this horizon
   void project(const Horizon& horizon, double* u, double& p) const;
   double trial(const Horizon& horizon, const double* u, double p, const double* s_u, double s_p,
                double alpha, double* u_out, double& p_out);

@@ -48,6 +48,30 @@ enum class StabilizerMode : uint8_t { kOff = 0, kHeuristic = 1, kMpc = 2 };  // 
 const char* mode_name(StabilizerMode m);
 bool parse_mode(const std::string& text, StabilizerMode& out);
 
+/// When the CoM modification u may act (PredictiveStabilizerConfig::u_gate). Walking, the
+/// model's prediction of the unmodified plan is poor (its validation error is 4.7x the
+/// excursion there, 0.25x stepping in place: components/mpc_stabilizer/README.md), and the
+/// solves hold u at its bound for a fall the robot is not having, until it falls; gated, u's
+/// bound grows from 0 with the measured lean |phi + rate_time_s phidot| of the direction
+/// (smoothstep from lean_begin_rad to lean_full_rad): a push opens it, undisturbed walking
+/// does not. Delta L is never gated.
+struct UGateConfig {
+  std::string mode = "walking";   // never | walking (while the plan's stride exceeds walking_stride_m) | always
+  double lean_begin_rad = 0.035;  // u's bound starts to open here [rad] (2 deg)
+  double lean_full_rad = 0.070;   // and is fully open here [rad] (4 deg)
+  double rate_time_s = 0.1;       // lean = |phi + rate_time_s phidot| [s]
+  double walking_stride_m = 0.05;  // the plan walks if the modified step and its foot's next one are farther apart [m]
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode, {"never", "walking", "always"}, "when the lean gates u");
+    v.field("lean_begin_rad", lean_begin_rad, "u starts to open [rad]", config::Range{0.0, 1.0});
+    v.field("lean_full_rad", lean_full_rad, "u fully open [rad]", config::Range{0.0, 1.0});
+    v.field("rate_time_s", rate_time_s, "lean = |phi + this * phidot| [s]", config::Range{0.0, 2.0});
+    v.field("walking_stride_m", walking_stride_m, "the plan walks above this stride [m]",
+            config::Range{0.0, 2.0});
+  }
+};
+
 /// config/mpc_stabilizer.yaml (the algorithm's part).
 struct PredictiveStabilizerConfig {
   std::string mode = "mpc";            // off | heuristic | mpc
@@ -74,6 +98,7 @@ struct PredictiveStabilizerConfig {
   // (the directions are independent: the same result either way, in about half the time on
   // two free cores).
   bool parallel_directions = true;
+  UGateConfig u_gate;  // when u may act (walking: opened by a push)
   ModelParameters sagittal;
   ModelParameters lateral;
   CostWeights weights;
@@ -98,6 +123,7 @@ struct PredictiveStabilizerConfig {
              "directions whose model holds the unmodified plan upright");
     v.field("follow_step", follow_step, "the step after the modified one moves with it");
     v.field("parallel_directions", parallel_directions, "the lateral direction on a second thread");
+    v.section("u_gate", u_gate, "when the measured lean gates u");
     v.section("sagittal", sagittal, "prediction model, x direction");
     v.section("lateral", lateral, "prediction model, y direction");
     v.section("weights", weights, "cost (2)");
@@ -186,7 +212,13 @@ class PredictiveStabilizer {
     double ratio = 1.0;          // Delta x_com / Delta x_b [-]
     double time_constant = 0.3;  // sqrt(h / g) of the heuristic (21) [s]
     double elapsed = 0.0;        // since the previous solve's apply_tick [s]
+    bool walking = false;        // the plan walks (plan_walks)
   };
+  // True if `step` and its foot's next step in `plan` are more than stride_m apart.
+  static bool plan_walks(const pattern::WalkingPattern& plan, const pattern::Footstep* step,
+                         double stride_m);
+  // This solve's bound of u in direction d (Horizon::u_max; < 0: the config's) from the lean.
+  double u_gate(Direction d, double phi, double phid);
   class DirectionThread;
 
   PredictiveStabilizerConfig config_;
@@ -200,6 +232,7 @@ class PredictiveStabilizer {
   pattern::PatternSample sample_;
   std::array<pattern::PatternSample, 2> direction_samples_;  // per direction (two threads)
   std::array<double, 2> foot_height_{0.0, 0.0};  // each direction's share of Delta z [m]
+  std::array<double, 2> u_gate_level_{1.0, 1.0};  // u's bound / u_max per direction, last solve
   SolveContext context_;
   bool predict_only_ = false;
   std::array<bool, 2> equilibrium_{false, false};  // per direction, from equilibrium_torque
