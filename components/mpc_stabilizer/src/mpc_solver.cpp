@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "prediction_model_equations.hpp"
+
 namespace lola::mpc_stabilizer {
 
 void Horizon::reserve(int max_steps) {
@@ -82,9 +84,9 @@ double MpcSolver::forward(const Horizon& horizon, const double* u, double p) {
     const ModelInputs in = applied_inputs(horizon, k, u[k], p);
     Eigen::Vector2d qdd;
     if constexpr (kGradient)
-      qdd = model_.acceleration(x.head<4>(), in, partials_[static_cast<std::size_t>(k)]);
+      qdd = model_.evaluate<true>(x.head<4>(), in, &partials_[static_cast<std::size_t>(k)], nullptr);
     else
-      qdd = model_.acceleration(x.head<4>(), in);
+      qdd = model_.evaluate<false>(x.head<4>(), in, nullptr, nullptr);
     State e = x;
     e[4] -= p;
     double l = w.r * u[k] * u[k];

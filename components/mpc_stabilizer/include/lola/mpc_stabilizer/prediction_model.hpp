@@ -119,10 +119,13 @@ class PredictionModel {
   /// has upright (phi = 0), and its rate: the predicted CoM error the heuristic (21) uses.
   Eigen::Vector2d com_error(const Eigen::Vector4d& s, const ModelInputs& in) const;
 
- private:
+  /// acceleration() with (kPartials, d != nullptr) or without the partials; defined inline in
+  /// src/prediction_model_equations.hpp for the solver's Euler loop (elsewhere: acceleration()).
   template <bool kPartials>
   Eigen::Vector2d evaluate(const Eigen::Vector4d& s, const ModelInputs& in, ModelPartials* d,
                            ContactState* contacts) const;
+
+ private:
   ModelParameters p_;
 };
 
