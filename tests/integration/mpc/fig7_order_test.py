@@ -5,28 +5,19 @@ fall. lola_closed_loop (the controllers and the simulator in one process, determ
 
 usage: fig7_order_test.py LOLA_CLOSED_LOOP SCENARIO
 """
-import json
-import os
-import subprocess
 import sys
 import tempfile
 
-import yaml
+import closed_loop_run
 
 HORIZONS = (0.72, 0.8, 0.96)
 
 
 def max_inclination(closed_loop, scenario, horizon, workdir):
-    with open(scenario) as f:
-        s = yaml.safe_load(f)
-    s["stabilizer"]["horizon_s"] = horizon
-    path = os.path.join(workdir, f"fig7_{horizon}.yaml")
-    with open(path, "w") as f:
-        yaml.safe_dump(s, f)
-    run = subprocess.run([closed_loop, "--scenario", path], capture_output=True, text=True, timeout=300)
-    if run.returncode not in (0, 4):
-        sys.exit(f"lola_closed_loop failed ({run.returncode}) for horizon {horizon}: {run.stderr[-2000:]}")
-    m = json.loads(run.stdout)
+    def edit(s):
+        s["stabilizer"]["horizon_s"] = horizon
+
+    s, m = closed_loop_run.run(closed_loop, scenario, edit, workdir, f"fig7_{horizon}")
     force = s["pushes"][0]["force_N"]
     # A push along x tilts about y (the metrics' "y"), one along y about x.
     key = "y" if abs(force[0]) >= abs(force[1]) else "x"

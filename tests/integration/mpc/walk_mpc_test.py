@@ -6,32 +6,23 @@ stabilizer") every seed fell after 5-8 s.
 
 usage: walk_mpc_test.py LOLA_CLOSED_LOOP SCENARIO
 """
-import json
-import os
-import subprocess
 import sys
 import tempfile
 
-import yaml
+import closed_loop_run
 
 SEEDS = (1, 2, 3)
 MAX_INCLINATION_DEG = 5.0
 
 
 def walk(closed_loop, scenario, seed, workdir):
-    with open(scenario) as f:
-        s = yaml.safe_load(f)
-    s["seed"] = seed
-    s["stabilizer"] = {"mode": "mpc"}
-    # The distance criterion is the off mode's (5 m); mpc's steps come out ~4 % shorter.
-    s["success"] = {"no_fall": True, "max_inclination_deg": MAX_INCLINATION_DEG}
-    path = os.path.join(workdir, f"walk_mpc_{seed}.yaml")
-    with open(path, "w") as f:
-        yaml.safe_dump(s, f)
-    run = subprocess.run([closed_loop, "--scenario", path], capture_output=True, text=True, timeout=300)
-    if run.returncode not in (0, 4):
-        sys.exit(f"lola_closed_loop failed ({run.returncode}) for seed {seed}: {run.stderr[-2000:]}")
-    return json.loads(run.stdout)
+    def edit(s):
+        s["seed"] = seed
+        s["stabilizer"] = {"mode": "mpc"}
+        # The distance criterion is the off mode's (5 m); mpc's steps come out ~4 % shorter.
+        s["success"] = {"no_fall": True, "max_inclination_deg": MAX_INCLINATION_DEG}
+
+    return closed_loop_run.run(closed_loop, scenario, edit, workdir, f"walk_mpc_{seed}")[1]
 
 
 def main(argv):
