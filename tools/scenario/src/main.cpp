@@ -63,9 +63,14 @@ class ArrivalLatency {
   }
   void second(uint64_t tick, int64_t t_ns) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (tick < offset_) return;
-    const auto& a = arrivals_[(tick - offset_) % arrivals_.size()];
-    if (a.first == tick - offset_ && samples_.size() < samples_.capacity()) samples_.push_back(t_ns - a.second);
+    // Tick 0 is the paused start: its answers wait for the graph (the first plan), not a cycle.
+    if (tick < offset_ || tick - offset_ == 0) return;
+    auto& a = arrivals_[(tick - offset_) % arrivals_.size()];
+    if (a.first != tick - offset_) return;
+    // The first answer only: a paused device repeats its tick every 100 ms, and so do the
+    // answers to it (a 100 ms "latency" per run before).
+    a.first = kNone;
+    if (samples_.size() < samples_.capacity()) samples_.push_back(t_ns - a.second);
   }
   lola::scenario::Percentiles summary_us() {
     std::lock_guard<std::mutex> lock(mutex_);
