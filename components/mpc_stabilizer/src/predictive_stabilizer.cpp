@@ -78,6 +78,12 @@ class PredictiveStabilizer::DirectionThread {
     }
     wake_.notify_all();
   }
+  /// Until the lateral solve has finished, dropping what it threw (the caller's error wins).
+  void finish() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [this] { return done_; });
+    error_ = nullptr;
+  }
   /// Until the lateral solve has finished; rethrows what it threw.
   void wait() {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -249,7 +255,12 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
   c.elapsed = previous_.valid ? static_cast<double>(r.apply_tick - std::min(r.apply_tick, previous_.apply_tick)) * tick_s : 0.0;
   if (worker_) {  // the lateral direction on the worker thread, the sagittal one here
     worker_->start();
-    solve_direction(Direction::kSagittal);
+    try {
+      solve_direction(Direction::kSagittal);
+    } catch (...) {
+      worker_->finish();  // it must not still write while the error is handled, or run into the next solve
+      throw;
+    }
     worker_->wait();
   } else {
     for (Direction d : kDirections) solve_direction(d);
