@@ -52,7 +52,7 @@ identities:
   scenario:            # lola_scenario: the operator's commands and the test's pushes, and what it measures
     participant: lola_scenario
     publish: [user/command, sim/control, sim/push, health]
-    subscribe: [sim/truth, plan, device/state, device/command, estimate, stabilizer]
+    subscribe: [sim/truth, plan, device/state, device/command, stabilizer]
   monitor:             # a read-only observer of the whole bus (tests, tools): writes nothing but health
     participant: lola_monitor
     publish: [health]

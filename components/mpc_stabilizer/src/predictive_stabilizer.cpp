@@ -157,6 +157,10 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
   if (!(config.u_gate.lean_full_rad > config.u_gate.lean_begin_rad))
     throw std::invalid_argument("mpc_stabilizer: u_gate.lean_full_rad (" + std::to_string(config.u_gate.lean_full_rad) +
                                 ") must be above u_gate.lean_begin_rad (" + std::to_string(config.u_gate.lean_begin_rad) + ")");
+  if (config.u_gate.mode == "never") u_gate_mode_ = UGateMode::kNever;
+  else if (config.u_gate.mode == "walking") u_gate_mode_ = UGateMode::kWalking;
+  else if (config.u_gate.mode == "always") u_gate_mode_ = UGateMode::kAlways;
+  else throw std::invalid_argument("mpc_stabilizer: unknown u_gate.mode '" + config.u_gate.mode + "' (never | walking | always)");
   const std::string& eq = config.equilibrium_torque;
   equilibrium_ = {eq == "both" || eq == "sagittal", eq == "both" || eq == "lateral"};
   for (Horizon& h : horizons_) {
@@ -292,17 +296,13 @@ bool PredictiveStabilizer::plan_walks(const pattern::WalkingPattern& plan, const
 }
 
 double PredictiveStabilizer::u_gate(Direction d, double phi, double phid) {
+  (void)d;  // the lean is the direction's; the gate's figures are the same for both
   const UGateConfig& g = config_.u_gate;
-  double& level = u_gate_level_[static_cast<std::size_t>(direction_index(d))];
-  const bool gated = g.mode == "always" || (g.mode == "walking" && context_.walking);
-  if (!gated) {
-    level = 1.0;
-    return -1.0;  // the config's bound
-  }
+  const bool gated = u_gate_mode_ == UGateMode::kAlways || (u_gate_mode_ == UGateMode::kWalking && context_.walking);
+  if (!gated) return -1.0;  // the config's bound
   const double lean = std::abs(phi + g.rate_time_s * phid);
   const double x = std::clamp((lean - g.lean_begin_rad) / (g.lean_full_rad - g.lean_begin_rad), 0.0, 1.0);
-  level = x * x * (3.0 - 2.0 * x);
-  return level * config_.solver.u_max;
+  return x * x * (3.0 - 2.0 * x) * config_.solver.u_max;
 }
 
 void PredictiveStabilizer::solve_direction(Direction d) {
@@ -413,12 +413,15 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     r.step_offset[di] = step && !predict_only_ ? H.offset_start : 0.0;
     return;
   }
-  // Warm start (20): the previous u shifted by the elapsed time, the tail 0.
+  // This solve's bound of u (the gate), then the warm start (20) within it: the previous u
+  // shifted by the elapsed time, the tail 0.
+  H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(d, phi, phid) : -1.0;
   if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
     const std::vector<double>& up = previous_.u[du];
+    const double bound = H.u_max < 0.0 ? config_.solver.u_max : H.u_max;
     for (int k = 0; k < n; ++k) {
       const auto j = static_cast<std::size_t>(std::floor((k * h + elapsed) / previous_.u_step_s + 1e-9));
-      u[static_cast<std::size_t>(k)] = j < up.size() ? up[j] : 0.0;
+      u[static_cast<std::size_t>(k)] = j < up.size() ? std::clamp(up[j], -bound, bound) : 0.0;
     }
   }
 
@@ -434,7 +437,6 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   p = std::clamp(p, H.parameter_min, H.parameter_max);
 
   if (mode_ == StabilizerMode::kMpc) {
-    H.u_max = u_gate(d, phi, phid);
     r.stats[du] = solver.solve(H, u.data(), p);
   } else {
     r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), p);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Walking with the predictive stabilizer: config/scenarios/walk_forward.yaml (0.3 m/s, 20 s)
 with stabilizer.mode mpc on three seeds (lola_closed_loop, deterministic): no fall, |inclination|
-below 5 deg. Without u_gate (components/mpc_stabilizer/README.md, "Walking with the
+below 5 deg, at least 4.5 m. Without u_gate (components/mpc_stabilizer/README.md, "Walking with the
 stabilizer") every seed fell after 5-8 s.
 
 usage: walk_mpc_test.py LOLA_CLOSED_LOOP SCENARIO
@@ -13,14 +13,16 @@ import closed_loop_run
 
 SEEDS = (1, 2, 3)
 MAX_INCLINATION_DEG = 5.0
+MIN_DISTANCE_M = 4.5
 
 
 def walk(closed_loop, scenario, seed, workdir):
     def edit(s):
         s["seed"] = seed
         s["stabilizer"] = {"mode": "mpc"}
-        # The distance criterion is the off mode's (5 m); mpc's steps come out ~4 % shorter.
-        s["success"] = {"no_fall": True, "max_inclination_deg": MAX_INCLINATION_DEG}
+        # The scenario's 5 m is the off mode's; mpc's steps come out ~4 % shorter (4.7-4.9 m).
+        s["success"] = {"no_fall": True, "max_inclination_deg": MAX_INCLINATION_DEG,
+                        "min_distance_m": MIN_DISTANCE_M}
 
     return closed_loop_run.run(closed_loop, scenario, edit, workdir, f"walk_mpc_{seed}")[1]
 

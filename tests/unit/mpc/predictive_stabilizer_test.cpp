@@ -55,6 +55,17 @@ struct SteppingInPlace {
   }
 };
 
+/// The planner's walk at 0.3 m/s for the robot model, from tick 0.
+pattern::WalkingPattern walking_plan(const model::Robot& robot) {
+  planner::Planner p(planner::PlannerConfig{}, planner::nominal_stance(robot));
+  p.start(0);
+  planner::Command c;
+  c.mode = planner::Command::Mode::kWalk;
+  c.velocity.vx = 0.3;
+  p.command(c, 0);
+  return p.pattern();
+}
+
 /// A state at `tick` leaning `forward` / `left` at the given rates [rad/s] (heading 0).
 StabilizerInput leaning(uint64_t tick, double forward_rate, double left_rate) {
   StabilizerInput in;
@@ -190,15 +201,7 @@ TEST(PredictiveStabilizer, TheNextSolveOfTheSameStepStartsWarm) {
 // u; a lean past lean_begin opens it within the bound. Stepping in place u is never gated.
 TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
   SteppingInPlace s;
-  s.plan = [&s] {
-    planner::Planner p(planner::PlannerConfig{}, planner::nominal_stance(s.robot));
-    p.start(0);
-    planner::Command c;
-    c.mode = planner::Command::Mode::kWalk;
-    c.velocity.vx = 0.3;
-    p.command(c, 0);
-    return p.pattern();
-  }();
+  s.plan = walking_plan(s.robot);
   // A step in the middle of the walk, its swing just begun.
   ASSERT_GE(s.plan.footsteps.size(), 6u);
   const pattern::Footstep& step = s.plan.footsteps.at(3);
@@ -222,10 +225,18 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
   }
   {
     PredictiveStabilizer gated(c, s.masses);
-    // lean = 0.1 s x 0.6 rad/s = 0.06 rad, between lean_begin and lean_full.
+    // lean = 0.1 s x 0.6 rad/s = 0.06 rad, between lean_begin and lean_full: a smoothstep share
+    // of u_max.
+    const double lean = c.u_gate.rate_time_s * 0.6;
+    const double x = (lean - c.u_gate.lean_begin_rad) / (c.u_gate.lean_full_rad - c.u_gate.lean_begin_rad);
+    ASSERT_GT(x, 0.0);
+    ASSERT_LT(x, 1.0);
+    const double bound = x * x * (3.0 - 2.0 * x) * c.solver.u_max;
     const StabilizerResult& r = gated.solve(leaning(tick, 0.6, 0.0), s.plan);
     EXPECT_GT(std::abs(r.u[0].front()), 0.0) << "a forward lean opens the sagittal u";
-    for (const double v : r.u[0]) EXPECT_LT(std::abs(v), c.solver.u_max);
+    double largest = 0.0;
+    for (const double v : r.u[0]) largest = std::max(largest, std::abs(v));
+    EXPECT_LE(largest, bound + 1e-12) << "the gated bound " << bound << " of u_max " << c.solver.u_max;
     EXPECT_FALSE(std::any_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v != 0.0; }))
         << "the lateral u stays closed: no lean there";
   }
@@ -235,10 +246,13 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
       << "ungated, the walking plan alone moves u (what the gate is for)";
 }
 
-TEST(PredictiveStabilizer, AGateThatNeverOpensIsRefused) {
+TEST(PredictiveStabilizer, AGateThatNeverOpensOrAnUnknownGateIsRefused) {
   const SteppingInPlace s;
   PredictiveStabilizerConfig c = s.config.algorithm;
   c.u_gate.lean_full_rad = c.u_gate.lean_begin_rad;
+  EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
+  c = s.config.algorithm;
+  c.u_gate.mode = "sometimes";
   EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
 }
 
@@ -246,9 +260,14 @@ TEST(PredictiveStabilizer, AGateThatNeverOpensIsRefused) {
 // nothing but the inputs, so the results are the same bit for bit as solving one after the
 // other, over solves that cross steps (new Delta L^0, warm starts, the freeze).
 TEST(PredictiveStabilizer, SolvingTheDirectionsInParallelGivesTheSameResult) {
-  const SteppingInPlace s;
-  for (const std::string mode : {"mpc", "heuristic"}) {
-    SCOPED_TRACE(mode);
+  SteppingInPlace s;
+  const pattern::WalkingPattern stepping = s.plan;
+  const pattern::WalkingPattern walking = walking_plan(s.robot);
+  for (const auto& [mode, plan] : {std::pair<std::string, const pattern::WalkingPattern*>{"mpc", &stepping},
+                                   {"heuristic", &stepping},
+                                   {"mpc", &walking}}) {
+    SCOPED_TRACE(mode + (plan == &walking ? " walking" : " stepping in place"));
+    s.plan = *plan;
     PredictiveStabilizerConfig c = s.config.algorithm;
     c.mode = mode;
     c.parallel_directions = false;
@@ -269,6 +288,16 @@ TEST(PredictiveStabilizer, SolvingTheDirectionsInParallelGivesTheSameResult) {
         ASSERT_EQ(a.stats[d].final_cost, b.stats[d].final_cost) << "tick " << tick;
         ASSERT_EQ(a.stats[d].iterations, b.stats[d].iterations) << "tick " << tick;
       }
+    }
+    // predict() (u = 0, no optimization) through both paths too.
+    const StabilizerInput in = leaning(first + 100, 0.4, -0.3);
+    serial.predict(in, s.plan);
+    parallel.predict(in, s.plan);
+    for (Direction d : {Direction::kSagittal, Direction::kLateral}) {
+      const auto& pa = serial.prediction(d);
+      const auto& pb = parallel.prediction(d);
+      ASSERT_EQ(pa.size(), pb.size());
+      for (std::size_t k = 0; k < pa.size(); ++k) ASSERT_EQ(pa[k], pb[k]) << "predict, grid point " << k;
     }
   }
 }

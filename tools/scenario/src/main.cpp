@@ -24,7 +24,6 @@
 #include "lola/bus/periodic.hpp"
 #include "lola_msgs/msg/DeviceStatePubSubTypes.h"
 #include "lola_msgs/msg/GroundTruthPubSubTypes.h"
-#include "lola_msgs/msg/InclinationEstimatePubSubTypes.h"
 #include "lola_msgs/msg/StabilizerOutputPubSubTypes.h"
 #include "lola_msgs/msg/JointCommandPubSubTypes.h"
 #include "lola_msgs/msg/PushCommandPubSubTypes.h"
@@ -45,12 +44,13 @@ constexpr int kExitCriteriaFailed = 4;
 
 /// The time from one topic's sample of tick k to another topic's sample of tick k + `offset`:
 /// device/state k -> device/command k+1 (the loop latency, offset 1: both as this process
-/// receives them, a consumer's view up to its own delivery), estimate k -> stabilizer k (the
-/// MPC cycle over the bus, offset 0: from the observer's write of the estimate to the
-/// mpc_stabilizer's write of its output, both DDS source timestamps of one host's clock: the
-/// hop to the mpc_stabilizer, its wake-up, the solve and the write; not this process's own
-/// receipt of the two, which lags on a loaded machine and hid the solve). Each pair in one
-/// clock.
+/// receives them, a consumer's view up to its own delivery), device/state k -> stabilizer k
+/// (the MPC cycle over the bus, offset 0: from the device's write of state k to the
+/// mpc_stabilizer's write of its output for k, both DDS source timestamps of one host's clock:
+/// the hal's hop and conversion, the hop to the mpc_stabilizer, its wake-up, the solve and the
+/// write. In realtime the solve starts from sensors k with the newest estimate, not waiting
+/// for estimate k, so this bounds estimate -> stabilizer from above; this process's own
+/// receipt of the samples lags on a loaded machine and hid the solve). Each pair in one clock.
 class ArrivalLatency {
  public:
   explicit ArrivalLatency(uint64_t offset, std::size_t capacity) : offset_(offset) {
@@ -70,6 +70,7 @@ class ArrivalLatency {
     // The first answer only: a paused device repeats its tick every 100 ms, and so do the
     // answers to it (a 100 ms "latency" per run before).
     a.first = kNone;
+    if (t_ns < a.second) return;  // a clock step (CLOCK_REALTIME pairs): not a latency
     if (samples_.size() < samples_.capacity()) samples_.push_back(t_ns - a.second);
   }
   lola::scenario::Percentiles summary_us() {
@@ -161,14 +162,11 @@ class ScenarioPlayer {
         state_(ctx.participant(), lola::bus::topics::kDeviceState,
                [this](const lola_msgs::msg::DeviceState& m) {
                  latency_.first(m.tick(), lola::bus::monotonic_ns());
+                 mpc_cycle_.first(m.tick(), state_.source_timestamp_ns());
                  commands_missed_.store(m.commands_missed());
                }),
         command_(ctx.participant(), lola::bus::topics::kDeviceCommand,
                  [this](const lola_msgs::msg::JointCommand& m) { latency_.second(m.tick(), lola::bus::monotonic_ns()); }),
-        estimate_(ctx.participant(), lola::bus::topics::kEstimate,
-                  [this](const lola_msgs::msg::InclinationEstimate& m) {
-                    mpc_cycle_.first(m.tick(), estimate_.source_timestamp_ns());
-                  }),
         stabilizer_(ctx.participant(), lola::bus::topics::kStabilizer,
                     [this](const lola_msgs::msg::StabilizerOutput& m) {
                       mpc_cycle_.second(m.tick(), stabilizer_.source_timestamp_ns());
@@ -388,7 +386,7 @@ class ScenarioPlayer {
   const bool sim_paused_;
   lola::scenario::ScenarioMetrics metrics_;
   ArrivalLatency latency_{1, 1 << 22};    // device/state k -> device/command k+1
-  ArrivalLatency mpc_cycle_{0, 1 << 16};  // estimate k -> stabilizer k
+  ArrivalLatency mpc_cycle_{0, 1 << 16};  // device/state k -> stabilizer k (source timestamps)
   SolveTimes solve_times_;
   std::atomic<uint32_t> commands_missed_{0};
   lola::bus::Writer<lola_msgs::msg::UserCommandPubSubType> user_;
@@ -404,7 +402,6 @@ class ScenarioPlayer {
   lola::bus::CallbackReader<lola_msgs::msg::WalkingPlanPubSubType> plans_in_;
   lola::bus::CallbackReader<lola_msgs::msg::DeviceStatePubSubType> state_;
   lola::bus::CallbackReader<lola_msgs::msg::JointCommandPubSubType> command_;
-  lola::bus::CallbackReader<lola_msgs::msg::InclinationEstimatePubSubType> estimate_;
   lola::bus::CallbackReader<lola_msgs::msg::StabilizerOutputPubSubType> stabilizer_;
 };
 

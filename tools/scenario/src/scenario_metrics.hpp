@@ -49,7 +49,7 @@ Percentiles percentiles(std::vector<T>& values, double scale) {
 
 struct TimingMetrics {
   Percentiles loop_latency_us;  // device/state k -> device/command k+1 [us]
-  Percentiles mpc_cycle_us;     // estimate k -> stabilizer output of tick k [us] (no mpc: 0 samples)
+  Percentiles mpc_cycle_us;     // device/state k written -> stabilizer output of tick k written [us] (no mpc: 0 samples)
   Percentiles mpc_solve_ms;     // the mpc_stabilizer's own solve times, both directions [ms]
   double real_time_factor = 0;  // sim time / wall time
 };

@@ -56,7 +56,9 @@ bool parse_mode(const std::string& text, StabilizerMode& out);
 /// (smoothstep from lean_begin_rad to lean_full_rad): a push opens it, undisturbed walking
 /// does not. Delta L is never gated.
 struct UGateConfig {
-  std::string mode = "walking";   // never | walking (while the plan's stride exceeds walking_stride_m) | always
+  // never | walking (while the plan's stride exceeds walking_stride_m; a walk's last step, with
+  // no later step of its foot, counts as not walking: u acts as stepping in place) | always
+  std::string mode = "walking";
   double lean_begin_rad = 0.035;  // u's bound starts to open here [rad] (2 deg)
   double lean_full_rad = 0.070;   // and is fully open here [rad] (4 deg)
   double rate_time_s = 0.1;       // lean = |phi + rate_time_s phidot| [s]
@@ -220,6 +222,7 @@ class PredictiveStabilizer {
   // This solve's bound of u in direction d (Horizon::u_max; < 0: the config's) from the lean.
   double u_gate(Direction d, double phi, double phid);
   class DirectionThread;
+  enum class UGateMode { kNever, kWalking, kAlways };
 
   PredictiveStabilizerConfig config_;
   MassSplit masses_;
@@ -232,10 +235,10 @@ class PredictiveStabilizer {
   pattern::PatternSample sample_;
   std::array<pattern::PatternSample, 2> direction_samples_;  // per direction (two threads)
   std::array<double, 2> foot_height_{0.0, 0.0};  // each direction's share of Delta z [m]
-  std::array<double, 2> u_gate_level_{1.0, 1.0};  // u's bound / u_max per direction, last solve
   SolveContext context_;
   bool predict_only_ = false;
   std::array<bool, 2> equilibrium_{false, false};  // per direction, from equilibrium_torque
+  UGateMode u_gate_mode_ = UGateMode::kWalking;    // from u_gate.mode
   std::unique_ptr<DirectionThread> worker_;  // parallel_directions; last: it uses the rest
 };
 
