@@ -127,7 +127,14 @@ TEST(ObserverNode, OneEstimatePerSensorSampleOnTheBus) {
                 .has_value();
   }
   ASSERT_TRUE(ready) << observer.transcript();
-  ASSERT_EQ(estimates.wait_for_tick(1, 5s, e), WaitResult::kSample) << observer.transcript();
+  // The estimate of tick 1 may have left before this reader was matched to the observer's
+  // writer (a loaded machine: failed once in a full ctest): tick 1 again until one arrives.
+  bool first = false;
+  for (int attempt = 0; attempt < 50 && !first; ++attempt) {
+    first = estimates.wait_for_tick(1, 100ms, e) == WaitResult::kSample;
+    if (!first) sensors.publish(sample(1, 0.004));
+  }
+  ASSERT_TRUE(first) << "no estimate of tick 1 in 5 s\n" << observer.transcript();
 
   // 200 ticks: one estimate each, valid after settle_s (50 ms), phi along the heading.
   uint64_t received = 0, valid = 0;
