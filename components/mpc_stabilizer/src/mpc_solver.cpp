@@ -264,42 +264,30 @@ SolveStats MpcSolver::solve(const Horizon& horizon, double* u, double& p, int ma
       return j_new < j && j_new <= j + config_.armijo * std::min(predicted, 0.0);
     };
     double p_try = p;
-    const double j_t = trial(horizon, u, p, s, s_p, alpha, u_try_.data(), p_try);
     bool found = false;
-    x_is_iterate = false;
-    if (sufficient(j_t, u_try_.data(), p_try)) {
+    // The trial just predicted becomes the best one: its u, p, cost, step and trajectory.
+    const auto accept = [&](double j_new, double a) {
       std::copy(u_try_.begin(), u_try_.begin() + n, best);
       p_best = p_try;
-      j_best = j_t;
-      alpha_used = alpha;
+      j_best = j_new;
+      alpha_used = a;
       found = true;
       x_.swap(x_best_);
-    }
+    };
+    const double j_t = trial(horizon, u, p, s, s_p, alpha, u_try_.data(), p_try);
+    x_is_iterate = false;
+    if (sufficient(j_t, u_try_.data(), p_try)) accept(j_t, alpha);
     const double curvature = j_t - j - slope * alpha;
     if (curvature > 0.0) {
       const double alpha_q = std::clamp(-slope * alpha * alpha / (2.0 * curvature), 0.05 * alpha, 8.0 * alpha);
       const double j_q = trial(horizon, u, p, s, s_p, alpha_q, u_try_.data(), p_try);
-      if ((!found || j_q < j_best) && sufficient(j_q, u_try_.data(), p_try)) {
-        std::copy(u_try_.begin(), u_try_.begin() + n, best);
-        p_best = p_try;
-        j_best = j_q;
-        alpha_used = alpha_q;
-        found = true;
-        x_.swap(x_best_);
-      }
+      if ((!found || j_q < j_best) && sufficient(j_q, u_try_.data(), p_try)) accept(j_q, alpha_q);
       if (!found) alpha = std::min(alpha, alpha_q);
     }
     for (int b = 0; !found && b < config_.max_backtracks; ++b) {
       alpha *= config_.backtrack_factor;
       const double j_b = trial(horizon, u, p, s, s_p, alpha, u_try_.data(), p_try);
-      if (sufficient(j_b, u_try_.data(), p_try)) {
-        std::copy(u_try_.begin(), u_try_.begin() + n, best);
-        p_best = p_try;
-        j_best = j_b;
-        alpha_used = alpha;
-        found = true;
-        x_.swap(x_best_);
-      }
+      if (sufficient(j_b, u_try_.data(), p_try)) accept(j_b, alpha);
     }
     if (!found) break;  // no decrease along s: keep the last iterate
     alpha_prev = alpha_used;

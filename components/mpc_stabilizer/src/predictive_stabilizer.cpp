@@ -295,8 +295,7 @@ bool PredictiveStabilizer::plan_walks(const pattern::WalkingPattern& plan, const
   return false;
 }
 
-double PredictiveStabilizer::u_gate(Direction d, double phi, double phid) {
-  (void)d;  // the lean is the direction's; the gate's figures are the same for both
+double PredictiveStabilizer::u_gate(double phi, double phid) const {
   const UGateConfig& g = config_.u_gate;
   const bool gated = u_gate_mode_ == UGateMode::kAlways || (u_gate_mode_ == UGateMode::kWalking && context_.walking);
   if (!gated) return -1.0;  // the config's bound
@@ -415,7 +414,7 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   }
   // This solve's bound of u (the gate), then the warm start (20) within it: the previous u
   // shifted by the elapsed time, the tail 0.
-  H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(d, phi, phid) : -1.0;
+  H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(phi, phid) : -1.0;
   if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
     const std::vector<double>& up = previous_.u[du];
     const double bound = H.u_max < 0.0 ? config_.solver.u_max : H.u_max;

@@ -21,3 +21,12 @@ def run(closed_loop, scenario, edit, workdir, name):
     if done.returncode not in (0, 4):
         sys.exit(f"lola_closed_loop failed ({done.returncode}) for {name}: {done.stderr[-2000:]}")
     return s, json.loads(done.stdout)
+
+
+def verdict(failures, success):
+    """Prints the failures, or `success` without any; the test's exit code."""
+    if failures:
+        print("\n".join(failures))
+        return 1
+    print(success)
+    return 0

@@ -34,11 +34,7 @@ def main(argv):
     a, b, c = (results[h][1] for h in HORIZONS)
     if not c <= b <= a:
         failures.append(f"not ordered: 0.96 s {c:.3f} <= 0.8 s {b:.3f} <= 0.72 s {a:.3f} deg fails")
-    if failures:
-        print("\n".join(failures))
-        return 1
-    print("Fig. 7 ordering holds")
-    return 0
+    return closed_loop_run.verdict(failures, "Fig. 7 ordering holds")
 
 
 if __name__ == "__main__":

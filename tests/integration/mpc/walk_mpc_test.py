@@ -38,11 +38,7 @@ def main(argv):
                   f"max inclination x {incl['x']:.2f} / y {incl['y']:.2f} deg")
             if not m["success"]:
                 failures.append(f"seed {seed}: {m['failure']}")
-    if failures:
-        print("\n".join(failures))
-        return 1
-    print("mpc walks on every seed")
-    return 0
+    return closed_loop_run.verdict(failures, "mpc walks on every seed")
 
 
 if __name__ == "__main__":

@@ -219,8 +219,8 @@ class PredictiveStabilizer {
   // True if `step` and its foot's next step in `plan` are more than stride_m apart.
   static bool plan_walks(const pattern::WalkingPattern& plan, const pattern::Footstep* step,
                          double stride_m);
-  // This solve's bound of u in direction d (Horizon::u_max; < 0: the config's) from the lean.
-  double u_gate(Direction d, double phi, double phid);
+  // This solve's bound of u (Horizon::u_max; < 0: the config's) from one direction's lean.
+  double u_gate(double phi, double phid) const;
   class DirectionThread;
   enum class UGateMode { kNever, kWalking, kAlways };
 
