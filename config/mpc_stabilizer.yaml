@@ -8,9 +8,9 @@ heuristic_gain: 0.3            # k_1 of (21) [-]: the heuristic's best worst-dir
 freeze_before_touchdown_s: 0.1 # Delta L frozen this close to the touchdown [s]
 max_step_offset: 0.15          # |Delta L| sagittal and lateral outward [m]
 max_step_inward: 0.03          # lateral Delta L towards the stance foot [m] (no leg crossing)
-foot_rotation_gain: 0.0        # Delta c = -gain * predicted inclination at the touchdown [-] (0: see the README, held in stance it tilts the robot)
+foot_rotation_gain: 0.0        # Delta c = -gain * predicted inclination at the touchdown [-] (mpc only; 0: README, 0.5 gains a little stepping in place but walking falls)
 max_foot_rotation: 0.08        # [rad]
-foot_height_gain: 0.0          # Delta z from the predicted inclination at the touchdown [-] (0 until tuned)
+foot_height_gain: 0.0          # Delta z from the predicted inclination at the touchdown [-] (mpc only; 0: README, an early touchdown helps)
 max_foot_height: 0.02          # [m]
 predict_disturbance: false     # keep the observer's disturbance torque over the horizon
 equilibrium_torque: none       # none | sagittal | lateral | both: the model holds the unmodified plan upright (a feed-forward torque; README: walking validation 4.7 -> 1.5, closed loop not better)

@@ -361,6 +361,9 @@ def build_parser():
     env.add_argument("--mpc-config", metavar="FILE",
                      help="closed_loop backend: this mpc_stabilizer config instead of "
                           "config/mpc_stabilizer.yaml (e.g. another heuristic_gain)")
+    env.add_argument("--lsik-config", metavar="FILE",
+                     help="closed_loop backend: this local_stabilizer_ik config instead of "
+                          "config/local_stabilizer_ik.yaml")
     env.add_argument("--out", metavar="DIR",
                      help="envelope.json, envelope.png, runs/ (default: runs/envelope-<time>)")
     env.add_argument("--domain", type=_domain_id, metavar="N",

@@ -132,6 +132,8 @@ def _run(ctx, name, mode, push):
         command = [os.path.join(ctx["bin_dir"], "lola_closed_loop"), "--scenario", scenario_file, "--out", log]
         if getattr(ctx["args"], "mpc_config", None):
             command += ["--mpc-config", ctx["args"].mpc_config]
+        if getattr(ctx["args"], "lsik_config", None):
+            command += ["--lsik-config", ctx["args"].lsik_config]
         done = subprocess.run(command, capture_output=True, text=True)
         with open(os.path.join(out, "closed_loop.err"), "w", encoding="utf-8") as stream:
             stream.write(done.stderr)
@@ -225,12 +227,15 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--duration-s: must be in [0.001, 1] s")
     if args.tolerance_Ns <= 0:
         raise EnvelopeError("--tolerance-Ns: must be > 0")
-    if getattr(args, "mpc_config", None):
+    for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
+        path = getattr(args, name, None)
+        if not path:
+            continue
         if args.backend != "closed_loop":
-            raise EnvelopeError("--mpc-config: only with --backend closed_loop (the graph reads config/)")
-        if not os.path.isfile(args.mpc_config):
-            raise EnvelopeError(f"--mpc-config: {args.mpc_config}: no such file")
-        args.mpc_config = os.path.abspath(args.mpc_config)
+            raise EnvelopeError(f"{flag}: only with --backend closed_loop (the graph reads config/)")
+        if not os.path.isfile(path):
+            raise EnvelopeError(f"{flag}: {path}: no such file")
+        setattr(args, name, os.path.abspath(path))
     out = os.path.abspath(args.out or os.path.join(runs_dir, f"envelope-{time.strftime('%Y%m%d-%H%M%S')}"))
     os.makedirs(out, exist_ok=True)
     robot, gait, plan, base = robot_and_gait(root, bin_dir, args.gait)

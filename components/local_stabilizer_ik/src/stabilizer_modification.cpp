@@ -289,8 +289,8 @@ void StabilizerModification::engage(const pattern::PatternSample& sample, TaskTa
     Foot& f = feet_[side];
     f = Foot{};
     f.stance = sample.feet[side].contact == pattern::Contact::kStance;
-    f.hold_position = targets.feet[side].position;
-    f.hold_orientation = targets.feet[side].orientation;
+    f.hold_position = f.stance_position = targets.feet[side].position;
+    f.hold_orientation = f.stance_orientation = targets.feet[side].orientation;
   }
 }
 
@@ -357,10 +357,10 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
 
   if (f.stance && !stance) {  // liftoff: the stance offset continues as the carry blend
     State6 from;
-    from.p.head<3>() = f.hold_position - planned.position;
+    from.p.head<3>() = f.stance_position - planned.position;
     from.v.head<3>() = -planned.velocity;
     from.a.head<3>() = -planned.acceleration;
-    from.p.tail<3>() = log_rotation(f.hold_orientation * planned_orientation.conjugate());
+    from.p.tail<3>() = log_rotation(f.stance_orientation * planned_orientation.conjugate());
     from.v.tail<3>() = Eigen::Vector3d(0.0, 0.0, -planned.yaw_rate);
     from.a.tail<3>() = Eigen::Vector3d(0.0, 0.0, -planned.yaw_acceleration);
     double touchdown = t + config_.fade_time_s;  // no step in the plan: fallback
@@ -409,18 +409,35 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
     if (!f.stance) {  // touchdown: hold what is executed now
       f.hold_position = target.position + o.position;
       f.hold_orientation = (exp_rotation(o.rotation) * planned_orientation).normalized();
+      f.hold_height = o.position.z();
+      f.hold_tilt = Eigen::Vector3d(o.rotation.x(), o.rotation.y(), 0.0);
+      f.touchdown_tick = tick;
       f.carry.active = false;
       f.cmd.active = false;
     }
-    o.position = f.hold_position - planned.position;
-    o.velocity = -planned.velocity;
+    // The held height and tilt go back to the plan (header comment): released 0 -> 1 of
+    // what they were at the touchdown, so a re-anchored plan still does not move the foot.
+    double released = 0.0, released_rate = 0.0;
+    if (config_.landed_release_s > 0.0) {
+      const double s =
+          std::min(1.0, static_cast<double>(tick - f.touchdown_tick) * dt_ / config_.landed_release_s);
+      released = smootherstep(s);
+      released_rate = s < 1.0 ? smootherstep_rate(s) / config_.landed_release_s : 0.0;
+    }
+    const Eigen::Vector3d height_rate(0.0, 0.0, -released_rate * f.hold_height);
+    const Eigen::Quaterniond untilt = exp_rotation(-released * f.hold_tilt);
+    f.stance_position = f.hold_position;
+    f.stance_position.z() -= released * f.hold_height;
+    f.stance_orientation = (untilt * f.hold_orientation).normalized();
+    o.position = f.stance_position - planned.position;
+    o.velocity = height_rate - planned.velocity;
     o.acceleration = -planned.acceleration;
-    o.rotation = log_rotation(f.hold_orientation * planned_orientation.conjugate());
-    o.rotation_rate = Eigen::Vector3d(0.0, 0.0, -planned.yaw_rate);
-    target.position = f.hold_position;
-    target.orientation = f.hold_orientation;
-    target.linear_velocity.setZero();
-    target.angular_velocity.setZero();
+    o.rotation = log_rotation(f.stance_orientation * planned_orientation.conjugate());
+    o.rotation_rate = -released_rate * f.hold_tilt - Eigen::Vector3d(0.0, 0.0, planned.yaw_rate);
+    target.position = f.stance_position;
+    target.orientation = f.stance_orientation;
+    target.linear_velocity = height_rate;
+    target.angular_velocity = -released_rate * f.hold_tilt;  // about a fixed axis
   }
   f.stance = stance;
 }

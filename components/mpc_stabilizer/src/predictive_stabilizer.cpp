@@ -442,8 +442,9 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   }
   r.step_offset[di] = step ? p : 0.0;
 
-  // Gamma's foot rotation and height from the predicted state at the touchdown.
-  if (step) {
+  // Gamma's foot rotation and height from the predicted state at the touchdown (mpc only: the
+  // heuristic baseline is (21)'s Delta L alone).
+  if (step && mode_ == StabilizerMode::kMpc) {
     const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
     const double phi_t = xt[1];
     const double foot_x = solver.applied_inputs(H, k1, 0.0, p).feet[static_cast<std::size_t>(H.modified_foot)].x;

@@ -144,8 +144,15 @@ TEST(StabilizerModification, VelocityIsContinuousAcrossCommandChanges) {
   EXPECT_EQ(run.mod.body_offset().norm(), 0.0);
 }
 
-TEST(StabilizerModification, SwingFootReachesTheTargetAtTouchdownAtRest) {
-  Drive run;
+// Landed, the sole stays where it touched down horizontally and in heading; its height and
+// tilt (Delta z, Delta c) go back to w_id over landed_release_s (0: held for the stance).
+class SwingFootLanding : public ::testing::TestWithParam<double> {};
+
+TEST_P(SwingFootLanding, ReachesTheTargetAtTouchdownAtRestThenReleasesHeightAndTilt) {
+  StabilizerModificationConfig config;
+  config.landed_release_s = GetParam();
+  const bool released = config.landed_release_s > 0.0;
+  Drive run(config);
   const double yaw = 0.5;
   const Eigen::Vector2d step(0.05, 0.02), rotation(0.02, -0.03);
   const double height = 0.01;
@@ -162,6 +169,8 @@ TEST(StabilizerModification, SwingFootReachesTheTargetAtTouchdownAtRest) {
   expected_rotation << rotated(yaw, rotation), 0.0;
   const uint64_t touchdown = tick_at(0.8);
   Eigen::Vector3d landed = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond landed_orientation = Eigen::Quaterniond::Identity();
+  const uint64_t release_end = touchdown + static_cast<uint64_t>(std::lround(config.landed_release_s / kTick));
   JumpMeter jumps;
   for (uint64_t k = tick_at(0.0); k <= tick_at(2.5); ++k) {
     offer_stream(run, k, tick_at(0.3), tick_at(1.5), make);
@@ -188,10 +197,28 @@ TEST(StabilizerModification, SwingFootReachesTheTargetAtTouchdownAtRest) {
       EXPECT_LE(r.angularDistance(run.targets.feet[kRight].orientation), 1e-12);
       EXPECT_LE((p - run.ideal.feet[kRight].position - expected).norm(), 1e-12);
       landed = p;
+      landed_orientation = run.targets.feet[kRight].orientation;
     }
-    if (k > touchdown && k < tick_at(1.8)) {  // stance: the executed sole does not move
-      ASSERT_EQ((p - landed).norm(), 0.0) << k;
-      ASSERT_EQ(run.targets.feet[kRight].linear_velocity.norm(), 0.0);
+    if (k > touchdown && k < tick_at(1.8)) {  // stance: the sole does not move on the ground
+      ASSERT_EQ((p - landed).head<2>().norm(), 0.0) << k;
+      ASSERT_EQ(run.targets.feet[kRight].linear_velocity.head<2>().norm(), 0.0);
+      const Eigen::Quaterniond& q = run.targets.feet[kRight].orientation;
+      const Eigen::AngleAxisd turned(q * landed_orientation.conjugate());  // about a horizontal axis only
+      ASSERT_LE(std::abs(turned.angle() * turned.axis().z()), 1e-12) << k;
+      if (!released) {
+        ASSERT_EQ((p - landed).norm(), 0.0) << k;
+        ASSERT_EQ(q.angularDistance(landed_orientation), 0.0) << k;
+      } else if (k < release_end) {  // on its way down and flat, monotonically
+        ASSERT_LT(p.z(), landed.z()) << k;
+        ASSERT_GT(p.z(), run.ideal.feet[kRight].position.z()) << k;
+        ASSERT_LE(run.targets.feet[kRight].linear_velocity.z(), 0.0) << k;
+      } else {  // at the plan's height and tilt
+        ASSERT_LE(std::abs(p.z() - run.ideal.feet[kRight].position.z()), 1e-12) << k;
+        ASSERT_EQ(run.targets.feet[kRight].linear_velocity.norm(), 0.0) << k;
+        const Eigen::Vector3d up = q * Eigen::Vector3d::UnitZ();
+        const Eigen::Vector3d planned_up = run.ideal.feet[kRight].orientation * Eigen::Vector3d::UnitZ();
+        ASSERT_LE((up - planned_up).norm(), 1e-9) << k;
+      }
     }
   }
   // The next swing (1.8 -> 2.4 s) carries the held offset back to w_id.
@@ -202,6 +229,11 @@ TEST(StabilizerModification, SwingFootReachesTheTargetAtTouchdownAtRest) {
   EXPECT_EQ(run.mod.foot_offset(kLeft).position.norm(), 0.0);
   EXPECT_GT(run.mod.counters().step_targets_ignored, 0u);  // step 10 after its landing
 }
+
+INSTANTIATE_TEST_SUITE_P(StabilizerModification, SwingFootLanding, ::testing::Values(0.0, 0.2),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return info.param > 0.0 ? std::string("HeightAndTiltReleased") : std::string("AllHeld");
+                         });
 
 TEST(StabilizerModification, RetargetingTheSwingFootIsC2) {
   Drive run;

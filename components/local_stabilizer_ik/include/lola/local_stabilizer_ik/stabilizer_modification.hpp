@@ -51,6 +51,13 @@
 //   odometry saw it land), the offset shrinks by exactly what the plan moved and the sole
 //   target does not move. Stance offsets are NOT faded: fading would slide a loaded foot on
 //   the ground; they go away at the foot's next swing (carry).
+//   Except the height and the tilt (the held offset's z and the roll/pitch of R_off, i.e.
+//   what Delta z and Delta c put there): they go back to the plan by a quintic smootherstep
+//   over landed_release_s from the touchdown. Delta z and Delta c let the swing foot meet the
+//   ground of an inclined robot flat and on time; held for the stance they would keep the
+//   robot inclined by them (measured: with Delta z on and held, stepping in place fell
+//   within 3.4 s). Moving them does not slide the foot: the loaded foot stays, the robot is
+//   turned back upright about it. 0 holds them for the stance.
 //
 // Re-anchored plans: a revision whose CoM starts with the executed CoM modification
 // (WalkingPattern::absorbed_com_offset a, velocity a_v; the planner's answer to a touchdown)
@@ -140,6 +147,7 @@ struct StabilizerModificationConfig {
   double stale_after_s =
       0.06;  // command in force older than this (from its apply_tick): fade out [s]
   double freeze_before_touchdown_s = 0.1;  // later commands leave the swing target as it is [s]
+  double landed_release_s = 0.2;  // a landed foot's height and tilt back to the plan [s]; 0: held
   // r = m_b / M, the share of the mass that moves with Delta x_b [-]; 0: from the robot model
   // (body_mass_ratio(robot): 1 - 2 m_f / M).
   double body_mass_ratio = 0.0;
@@ -152,6 +160,7 @@ struct StabilizerModificationConfig {
     v.field("fade_time_s", fade_time_s, "[s]", config::Range{0.001, 10.0});
     v.field("stale_after_s", stale_after_s, "[s]", config::Range{0.001, 10.0});
     v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 2.0});
+    v.field("landed_release_s", landed_release_s, "[s], 0: held for the stance", config::Range{0.0, 2.0});
     v.field("body_mass_ratio", body_mass_ratio, "m_b / M [-], 0: from the robot model",
             config::Range{0.0, 1.0});
     v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 1.0});
@@ -256,6 +265,11 @@ class StabilizerModification {
     bool stance = true;  // the plan's contact at the last apply()
     Eigen::Vector3d hold_position = Eigen::Vector3d::Zero();  // executed sole at touchdown
     Eigen::Quaterniond hold_orientation = Eigen::Quaterniond::Identity();
+    uint64_t touchdown_tick = 0;  // when the hold was taken
+    double hold_height = 0.0;     // hold_position z - the plan's, at the touchdown [m]
+    Eigen::Vector3d hold_tilt = Eigen::Vector3d::Zero();  // roll/pitch of R_off then, z = 0 [rad]
+    Eigen::Vector3d stance_position = Eigen::Vector3d::Zero();  // executed at the last apply()
+    Eigen::Quaterniond stance_orientation = Eigen::Quaterniond::Identity();
     Blend carry;  // stance offset at liftoff -> 0 (not faded)
     Blend cmd;    // the stabilizer's target (faded)
     uint32_t cmd_step = 0;
