@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test domain ids (each ctest test runs in its own process, in parallel with others):
-#   101-119 unit/bus           120-129 integration/bus       130-135, 143, 145-147 integration/sim
+#   101-119 unit/bus           120-129 integration/bus       130-135, 143, 145-148 integration/sim
 #   136-139 integration/scenario 140-142 integration/hal     144 unit/observer (node)
 #   150-199 integration/compose
 #   1-4, 8 integration/walking, 5-6, 9 integration/planner, 7 integration/record,

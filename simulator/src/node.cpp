@@ -64,6 +64,7 @@ class SimulatorNode {
     incoming_.velocity.resize(n);
     applied_.position = robot.description.nominal_posture();
     applied_.velocity = Eigen::VectorXd::Zero(n);
+    checked_ = applied_;
     if (udp_) {
       open_link();
     } else {
@@ -191,6 +192,10 @@ class SimulatorNode {
           consider(incoming_msg_, next);  // refused ("from the future") and counted
           continue;
         }
+        // Each one is checked, not only the newest: a bad command that a good one followed
+        // would go unseen and uncounted, and a bad one after the good one (a stray writer's)
+        // would leave the tick without a command.
+        if (!passes_checks(incoming_msg_, next)) continue;
         command_msg_ = incoming_msg_;
         found = true;
       }
@@ -217,17 +222,30 @@ class SimulatorNode {
       missed_.fetch_add(1);
   }
 
+  /// True if the command passes the checks at `now` (nothing applied); else refused and counted.
+  bool passes_checks(const lola_msgs::msg::JointCommand& m, uint64_t now) {
+    device::from_message(m, incoming_);
+    checked_ = applied_;  // same sizes: no allocation
+    const device::CommandCheck check = checker_.check(incoming_, now, checked_);
+    if (!check.ok()) refuse(check, now);
+    return check.ok();
+  }
+
+  void refuse(const device::CommandCheck& check, uint64_t now) {
+    const int64_t n = rejected_.fetch_add(1) + 1;
+    if (log::worth_logging(n))
+      log::warn("rejected device/command: ", check.reason.data(), " (", n, " so far)");
+    last_reject_tick_ = now;
+    ctx_.health().set_state(bus::HealthState::kDegraded,
+                            std::string("rejected command: ") + check.reason.data());
+  }
+
   /// True if the command passed the checks and is now applied.
   bool consider(const lola_msgs::msg::JointCommand& m, uint64_t now) {
     device::from_message(m, incoming_);
     const device::CommandCheck check = checker_.check(incoming_, now, applied_);
     if (!check.ok()) {
-      const int64_t n = rejected_.fetch_add(1) + 1;
-      if (log::worth_logging(n))
-        log::warn("rejected device/command: ", check.reason.data(), " (", n, " so far)");
-      last_reject_tick_ = now;
-      ctx_.health().set_state(bus::HealthState::kDegraded,
-                              std::string("rejected command: ") + check.reason.data());
+      refuse(check, now);
       return false;
     }
     if (check.verdict == device::CommandVerdict::kClamped) clamped_.fetch_add(1);
@@ -512,6 +530,7 @@ class SimulatorNode {
   lola_msgs::msg::JointCommand incoming_msg_{};  // wait_for_command_sample: a sample being read
   device::JointSetpoints incoming_;
   device::JointSetpoints applied_;
+  device::JointSetpoints checked_;  // passes_checks()' scratch copy of applied_
   DriveMode drive_mode_ = DriveMode::kPosition;
   uint64_t last_command_tick_ = 0;
   uint64_t last_reject_tick_ = 0;
