@@ -51,6 +51,8 @@ modification:
   stale_after_s: 0.06              # command in force this old (from its apply_tick): fade out [s] (3 missed 20 ms cycles)
   freeze_before_touchdown_s: 0.1   # a command this close to the step's touchdown leaves its target as it is [s]
   landed_release_s: 0.2            # a landed foot's height and tilt (Delta z, Delta c) back to the plan over this time [s]; 0: held for the stance
+  stance_settle_speed: 0.02        # a landed foot's held position moves to the re-anchored plan's (leg odometry) at most this fast [m/s]; 0: held for the stance (README: walking with mpc fell at 28.7 s, walks 60 s with it)
+  stance_settle_yaw_rate: 0.1      # and its heading [rad/s]; 0: held
   body_mass_ratio: 0.0             # m_b / M, Delta x_com = (m_b / M) Delta x_b [-]; 0: 1 - 2 m_f / M of the robot model (0.947)
   max_step_offset: 0.2             # |Delta L_x|, |Delta L_y| in the T frame [m]
   max_foot_rotation: 0.1           # |Delta c_x|, |Delta c_y| [rad]

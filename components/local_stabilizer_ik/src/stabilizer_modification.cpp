@@ -424,20 +424,42 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
       released = smootherstep(s);
       released_rate = s < 1.0 ? smootherstep_rate(s) / config_.landed_release_s : 0.0;
     }
+    // Settling onto the planner's answer to the touchdown, at a bounded speed (header comment).
+    Eigen::Vector3d settle_velocity = Eigen::Vector3d::Zero();
+    double settle_yaw_rate = 0.0;
+    if (tick > f.touchdown_tick) {
+      if (config_.stance_settle_speed > 0.0) {
+        Eigen::Vector2d d = planned.position.head<2>() - f.hold_position.head<2>();
+        const double most = config_.stance_settle_speed * dt_;
+        if (d.norm() > most) d *= most / d.norm();
+        f.hold_position.head<2>() += d;
+        settle_velocity.head<2>() = d / dt_;
+      }
+      if (config_.stance_settle_yaw_rate > 0.0) {
+        const auto yaw_of = [](const Eigen::Quaterniond& q) {
+          return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+        };
+        double d = std::remainder(yaw_of(planned_orientation) - yaw_of(f.hold_orientation), 2.0 * M_PI);
+        const double most = config_.stance_settle_yaw_rate * dt_;
+        d = std::clamp(d, -most, most);
+        f.hold_orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(d, Eigen::Vector3d::UnitZ())) * f.hold_orientation).normalized();
+        settle_yaw_rate = d / dt_;
+      }
+    }
     const Eigen::Vector3d height_rate(0.0, 0.0, -released_rate * f.hold_height);
     const Eigen::Quaterniond untilt = exp_rotation(-released * f.hold_tilt);
     f.stance_position = f.hold_position;
     f.stance_position.z() -= released * f.hold_height;
     f.stance_orientation = (untilt * f.hold_orientation).normalized();
     o.position = f.stance_position - planned.position;
-    o.velocity = height_rate - planned.velocity;
+    o.velocity = height_rate + settle_velocity - planned.velocity;
     o.acceleration = -planned.acceleration;
     o.rotation = log_rotation(f.stance_orientation * planned_orientation.conjugate());
-    o.rotation_rate = -released_rate * f.hold_tilt - Eigen::Vector3d(0.0, 0.0, planned.yaw_rate);
+    o.rotation_rate = -released_rate * f.hold_tilt + Eigen::Vector3d(0.0, 0.0, settle_yaw_rate - planned.yaw_rate);
     target.position = f.stance_position;
     target.orientation = f.stance_orientation;
-    target.linear_velocity = height_rate;
-    target.angular_velocity = -released_rate * f.hold_tilt;  // about a fixed axis
+    target.linear_velocity = height_rate + settle_velocity;
+    target.angular_velocity = -released_rate * f.hold_tilt + Eigen::Vector3d(0.0, 0.0, settle_yaw_rate);
   }
   f.stance = stance;
 }

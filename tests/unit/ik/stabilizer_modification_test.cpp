@@ -151,6 +151,7 @@ class SwingFootLanding : public ::testing::TestWithParam<double> {};
 TEST_P(SwingFootLanding, ReachesTheTargetAtTouchdownAtRestThenReleasesHeightAndTilt) {
   StabilizerModificationConfig config;
   config.landed_release_s = GetParam();
+  config.stance_settle_speed = config.stance_settle_yaw_rate = 0.0;  // held horizontally (below)
   const bool released = config.landed_release_s > 0.0;
   Drive run(config);
   const double yaw = 0.5;
@@ -278,12 +279,20 @@ TEST(StabilizerModification, RetargetingTheSwingFootIsC2) {
             1e-12);
 }
 
-TEST(StabilizerModification, ALandedFootStaysPutWhenTheReanchoredPlanMovesIt) {
-  Drive run;
+// When the planner's re-anchored revision moves a landed foot (to where leg odometry saw it):
+// held (stance_settle_speed 0), its sole target stays put; settling, it moves onto the plan's
+// position at no more than that speed. Neither jumps.
+class LandedFoot : public ::testing::TestWithParam<double> {};
+
+TEST_P(LandedFoot, DoesNotJumpWhenTheReanchoredPlanMovesIt) {
+  StabilizerModificationConfig config;
+  config.stance_settle_speed = GetParam();
+  const double speed = config.stance_settle_speed;
+  Drive run(config);
   const Eigen::Vector2d offset(0.03, -0.02);
   const Eigen::Vector2d odometry_error(0.004, -0.001);  // the actual landing per leg odometry
   const auto make = [&](uint64_t at) { return command(at, Eigen::Vector2d::Zero(), 10, offset); };
-  Eigen::Vector3d landed = Eigen::Vector3d::Zero();
+  Eigen::Vector3d landed = Eigen::Vector3d::Zero(), previous = Eigen::Vector3d::Zero();
   JumpMeter jumps;
   for (uint64_t k = tick_at(0.0); k <= tick_at(2.5); ++k) {
     offer_stream(run, k, tick_at(0.3), tick_at(0.8), make);
@@ -294,14 +303,23 @@ TEST(StabilizerModification, ALandedFootStaysPutWhenTheReanchoredPlanMovesIt) {
     jumps.add(run.targets.feet[kRight]);
     if (k == tick_at(0.8)) landed = p;
     if (k > tick_at(0.8) && k < tick_at(1.8)) {
-      ASSERT_EQ((p - landed).norm(), 0.0) << k;
+      if (speed == 0.0) {
+        ASSERT_EQ((p - landed).norm(), 0.0) << k;
+      } else {
+        ASSERT_LE((p - previous).norm(), speed * kTick + 1e-12) << k;
+        ASSERT_LE((p - previous - kTick * run.targets.feet[kRight].linear_velocity).norm(), 1e-12) << k;
+      }
     }
-    if (k == tick_at(1.0)) {  // faded out by now (stale), the stance offset stays
+    previous = p;
+    const Eigen::Vector2d held = run.mod.foot_offset(kRight).position.head<2>();
+    if (k == tick_at(1.0)) {  // faded out by now (stale), the stance offset stays or settles
       EXPECT_EQ(run.mod.fade(), 0.0);
-      EXPECT_LE((run.mod.foot_offset(kRight).position.head<2>() - offset).norm(), 1e-12);
+      // settling towards the touchdown's plan before its answer: 0.2 s at `speed`
+      EXPECT_NEAR((held - offset).norm(), speed * 0.2, speed * kTick + 1e-12);
     }
-    if (k == tick_at(1.5)) {  // the plan moved by offset + error: the offset is -error now
-      EXPECT_LE((run.mod.foot_offset(kRight).position.head<2>() + odometry_error).norm(), 1e-12);
+    if (k == tick_at(1.5)) {  // the plan moved by offset + error: the offset is -error, or settled
+      if (speed == 0.0) EXPECT_LE((held + odometry_error).norm(), 1e-12);
+      else EXPECT_LE(held.norm(), 1e-12);
     }
   }
   EXPECT_LE((landed.head<2>() - Eigen::Vector2d(0.1, -0.09) - offset).norm(), 1e-12);
@@ -310,6 +328,11 @@ TEST(StabilizerModification, ALandedFootStaysPutWhenTheReanchoredPlanMovesIt) {
   EXPECT_LE((run.targets.feet[kRight].position - run.ideal.feet[kRight].position).norm(), 1e-12);
   EXPECT_EQ(run.mod.counters().stale_fades, 1u);
 }
+
+INSTANTIATE_TEST_SUITE_P(StabilizerModification, LandedFoot, ::testing::Values(0.0, 0.02),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return info.param > 0.0 ? std::string("Settling") : std::string("Held");
+                         });
 
 TEST(StabilizerModification, ARevisionThatAbsorbsTheComOffsetKeepsTheExecutedComContinuous) {
   // The planner's answer to a touchdown starts its CoM with the executed modification a

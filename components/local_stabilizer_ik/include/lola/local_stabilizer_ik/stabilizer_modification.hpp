@@ -49,8 +49,23 @@
 //   every tick, and likewise R_off = R_touchdown R_id^T; executed velocities are 0. So when
 //   the planner's re-anchored revision moves the landed foot in the plan (to where leg
 //   odometry saw it land), the offset shrinks by exactly what the plan moved and the sole
-//   target does not move. Stance offsets are NOT faded: fading would slide a loaded foot on
+//   target does not jump. Stance offsets are NOT faded: fading would slide a loaded foot on
 //   the ground; they go away at the foot's next swing (carry).
+//   Settling: from the touchdown on, the held position and heading move to the plan's at no
+//   more than stance_settle_speed and stance_settle_yaw_rate. The re-anchored plan has the foot
+//   where leg odometry saw it land, the IK world where it was executed; held for the whole
+//   stance, that disagreement is never taken back and grows step by step (measured walking
+//   with mpc: 1.5 -> 3.7 cm in 8 steps, the heading 0.24 rad off, a fall at 28.7 s; stepping
+//   in place 0.64 m of drift in 60 s), and the IK puts the CoM off the real feet by it.
+//   Taken back at once (the way w_id jumps with the re-anchor in mode off) or within 0.1-0.6
+//   s, the large disagreements of a push recovery moved a loaded foot's target fast and the
+//   recoveries failed. At 2 cm/s a walking step's few millimetres settle within the step,
+//   a recovery's centimetres over seconds (the body moves over the loaded foot instead).
+//   Before the planner's answer arrives (a few ticks) the hold settles towards the plan of
+//   the touchdown, i.e. back by Delta L: by at most 1 mm. A landing the planner does not
+//   re-anchor (within its reanchor_threshold_m, 2 mm) settles onto the plan. Settling only
+//   onto a newer revision kept those small offsets, and they added up (the heuristic drifted
+//   0.40 m in 60 s stepping in place instead of 0.02 m).
 //   Except the height and the tilt (the held offset's z and the roll/pitch of R_off, i.e.
 //   what Delta z and Delta c put there): they go back to the plan by a quintic smootherstep
 //   over landed_release_s from the touchdown. Delta z and Delta c let the swing foot meet the
@@ -148,6 +163,8 @@ struct StabilizerModificationConfig {
       0.06;  // command in force older than this (from its apply_tick): fade out [s]
   double freeze_before_touchdown_s = 0.1;  // later commands leave the swing target as it is [s]
   double landed_release_s = 0.2;  // a landed foot's height and tilt back to the plan [s]; 0: held
+  double stance_settle_speed = 0.02;    // a stance foot's held position to the plan's [m/s]; 0: held
+  double stance_settle_yaw_rate = 0.1;  // its held heading to the plan's [rad/s]; 0: held
   // r = m_b / M, the share of the mass that moves with Delta x_b [-]; 0: from the robot model
   // (body_mass_ratio(robot): 1 - 2 m_f / M).
   double body_mass_ratio = 0.0;
@@ -161,6 +178,8 @@ struct StabilizerModificationConfig {
     v.field("stale_after_s", stale_after_s, "[s]", config::Range{0.001, 10.0});
     v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 2.0});
     v.field("landed_release_s", landed_release_s, "[s], 0: held for the stance", config::Range{0.0, 2.0});
+    v.field("stance_settle_speed", stance_settle_speed, "[m/s], 0: held", config::Range{0.0, 1.0});
+    v.field("stance_settle_yaw_rate", stance_settle_yaw_rate, "[rad/s], 0: held", config::Range{0.0, 5.0});
     v.field("body_mass_ratio", body_mass_ratio, "m_b / M [-], 0: from the robot model",
             config::Range{0.0, 1.0});
     v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 1.0});
