@@ -1,7 +1,8 @@
 // StabilizerModification: the predictive stabilizer's Delta w on top of w_id (paper eq.
 // (22)-(23)). The CoM double integrator (exact for constant u, C1 across commands), the swing
 // foot quintics (target at touchdown at rest, C2 at a retarget, frozen near touchdown), the
-// landed foot held over a re-anchored plan revision, the fade (in, out, stale, mode off),
+// landed foot held or settling over a re-anchored plan revision (position and heading), its
+// height and tilt released after the touchdown, the fade (in, out, stale, mode off),
 // ignored step targets, limits, and the message translators.
 #include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
 
@@ -287,30 +288,45 @@ class LandedFoot : public ::testing::TestWithParam<double> {};
 TEST_P(LandedFoot, DoesNotJumpWhenTheReanchoredPlanMovesIt) {
   StabilizerModificationConfig config;
   config.stance_settle_speed = GetParam();
+  config.stance_settle_yaw_rate = GetParam() > 0.0 ? 0.1 : 0.0;
   const double speed = config.stance_settle_speed;
   Drive run(config);
   const Eigen::Vector2d offset(0.03, -0.02);
   const Eigen::Vector2d odometry_error(0.004, -0.001);  // the actual landing per leg odometry
+  const double yaw_error = 0.02;                       // [rad], likewise
+  const double yaw_rate = config.stance_settle_yaw_rate;
   const auto make = [&](uint64_t at) { return command(at, Eigen::Vector2d::Zero(), 10, offset); };
+  const auto heading = [](const Eigen::Quaterniond& q) {
+    return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+  };
   Eigen::Vector3d landed = Eigen::Vector3d::Zero(), previous = Eigen::Vector3d::Zero();
+  double landed_heading = 0.0, previous_heading = 0.0;
   JumpMeter jumps;
   for (uint64_t k = tick_at(0.0); k <= tick_at(2.5); ++k) {
     offer_stream(run, k, tick_at(0.3), tick_at(0.8), make);
     if (k == tick_at(1.05))  // the planner's re-anchored revision takes over after touchdown
-      run.plan = testing::stepping_plan(2, offset + odometry_error);
+      run.plan = testing::stepping_plan(2, offset + odometry_error, yaw_error);
     run.step(k);
     const Eigen::Vector3d p = run.targets.feet[kRight].position;
+    const double yaw = heading(run.targets.feet[kRight].orientation);
     jumps.add(run.targets.feet[kRight]);
-    if (k == tick_at(0.8)) landed = p;
+    if (k == tick_at(0.8)) {
+      landed = p;
+      landed_heading = yaw;
+    }
     if (k > tick_at(0.8) && k < tick_at(1.8)) {
       if (speed == 0.0) {
         ASSERT_EQ((p - landed).norm(), 0.0) << k;
+        ASSERT_EQ(yaw, landed_heading) << k;
       } else {
         ASSERT_LE((p - previous).norm(), speed * kTick + 1e-12) << k;
         ASSERT_LE((p - previous - kTick * run.targets.feet[kRight].linear_velocity).norm(), 1e-12) << k;
+        ASSERT_LE(std::abs(yaw - previous_heading), yaw_rate * kTick + 1e-12) << k;
+        ASSERT_NEAR(yaw - previous_heading, kTick * run.targets.feet[kRight].angular_velocity.z(), 1e-12) << k;
       }
     }
     previous = p;
+    previous_heading = yaw;
     const Eigen::Vector2d held = run.mod.foot_offset(kRight).position.head<2>();
     if (k == tick_at(1.0)) {  // faded out by now (stale), the stance offset stays or settles
       EXPECT_EQ(run.mod.fade(), 0.0);
@@ -318,8 +334,13 @@ TEST_P(LandedFoot, DoesNotJumpWhenTheReanchoredPlanMovesIt) {
       EXPECT_NEAR((held - offset).norm(), speed * 0.2, speed * kTick + 1e-12);
     }
     if (k == tick_at(1.5)) {  // the plan moved by offset + error: the offset is -error, or settled
-      if (speed == 0.0) EXPECT_LE((held + odometry_error).norm(), 1e-12);
-      else EXPECT_LE(held.norm(), 1e-12);
+      if (speed == 0.0) {
+        EXPECT_LE((held + odometry_error).norm(), 1e-12);
+        EXPECT_NEAR(run.mod.foot_offset(kRight).rotation.z(), -yaw_error, 1e-12);
+      } else {
+        EXPECT_LE(held.norm(), 1e-12);
+        EXPECT_NEAR(yaw, yaw_error, 1e-12);  // on the plan's heading (0.2 s at 0.1 rad/s)
+      }
     }
   }
   EXPECT_LE((landed.head<2>() - Eigen::Vector2d(0.1, -0.09) - offset).norm(), 1e-12);

@@ -41,7 +41,8 @@ inline std::vector<pattern::Segment> through(const std::vector<std::array<double
 /// The plan of the file comment; `shift` moves step 10's landing and every later pose of the
 /// right foot and of the following steps by (dx, dy) (a re-anchored revision).
 inline pattern::WalkingPattern stepping_plan(
-    uint32_t revision = 1, const Eigen::Vector2d& shift = Eigen::Vector2d::Zero()) {
+    uint32_t revision = 1, const Eigen::Vector2d& shift = Eigen::Vector2d::Zero(),
+    double right_yaw_shift = 0.0) {
   using pattern::Channel;
   std::array<std::vector<pattern::Segment>, pattern::kChannelCount> ch;
   ch[pattern::channel_index(Channel::kComZ)] = through({{-1.0, 0.9}, {5.0, 0.9}});
@@ -66,6 +67,9 @@ inline pattern::WalkingPattern stepping_plan(
                                                               {2.1, 0.05},
                                                               {2.4, 0.0},
                                                               {5.0, 0.0}});
+  if (right_yaw_shift != 0.0)  // the right foot lands turned by it (a re-anchored heading)
+    ch[pattern::channel_index(Channel::kRightFootYaw)] =
+        through({{-1.0, 0.0}, {0.2, 0.0}, {0.8, right_yaw_shift}, {5.0, right_yaw_shift}});
   ch[pattern::channel_index(Channel::kLeftFootX)] =
       through({{-1.0, 0.0}, {1.0, 0.0}, {1.6, 0.2 + sx}, {5.0, 0.2 + sx}});
   ch[pattern::channel_index(Channel::kLeftFootY)] =
