@@ -416,7 +416,7 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
       f.cmd.active = false;
     }
     // The held height and tilt go back to the plan (header comment): released 0 -> 1 of
-    // what they were at the touchdown, so a re-anchored plan still does not move the foot.
+    // what they were at the touchdown, relative to the hold (a re-anchored plan makes no jump).
     double released = 0.0, released_rate = 0.0;
     if (config_.landed_release_s > 0.0) {
       const double s =
@@ -424,7 +424,8 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
       released = smootherstep(s);
       released_rate = s < 1.0 ? smootherstep_rate(s) / config_.landed_release_s : 0.0;
     }
-    // Settling onto the planner's answer to the touchdown, at a bounded speed (header comment).
+    // Settling onto the plan (the re-anchored one once the planner answered the touchdown),
+    // at a bounded speed (header comment).
     Eigen::Vector3d settle_velocity = Eigen::Vector3d::Zero();
     double settle_yaw_rate = 0.0;
     if (tick > f.touchdown_tick) {
