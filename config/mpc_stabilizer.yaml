@@ -4,7 +4,8 @@ mode: mpc                      # off | heuristic | mpc (compose run: the scenari
 horizon_s: 0.8                 # T_opt [s], one step time (Fig. 7: 0.72 / 0.8 / 0.96)
 euler_step_s: 0.003            # h [s]
 apply_delay_ticks: 4           # L: the result of tick k applies from tick k + L [ticks]
-heuristic_gain: 0.3            # k_1 of (21) [-]: the heuristic's best worst-direction envelope (README; 0.8 falls without a push); mpc: the same envelope from 0.3 to 1.2
+heuristic_gain: 0.2            # k_1 of (21) in mode heuristic [-]: its best worst-direction envelope (README; 0.6 falls without a push)
+initial_step_gain: 0.3         # k_1 of (21) for mpc's Delta L^0 [-] (the heuristic's before; the mpc's envelope was the same from 0.3 to 1.2)
 freeze_before_touchdown_s: 0.1 # Delta L frozen this close to the touchdown [s]
 max_step_offset: 0.15          # |Delta L| sagittal and lateral outward [m]
 max_step_inward: 0.03          # lateral Delta L towards the stance foot [m] (no leg crossing)

@@ -350,6 +350,12 @@ def build_parser():
                      help="step_in_place or walk (config/scenarios/walk_forward.yaml's 0.3 m/s)")
     env.add_argument("--tolerance-Ns", type=float, default=1.0, metavar="J",
                      help="bisection tolerance on the impulse (default 1 N s)")
+    env.add_argument("--check-below", type=int, default=4, metavar="N",
+                     help="after the bisection also try N pushes at 0.5-1 of the limit; a failure "
+                          "there lowers it (default 4)")
+    env.add_argument("--recovered-deg", type=float, default=10.0, metavar="DEG",
+                     help="a run survives if it did not fall and its |inclination| over its last "
+                          "0.2 s stays below this (default 10 deg)")
     env.add_argument("--backend", choices=("graph", "closed_loop"), default="graph",
                      help="graph: compose run (default); closed_loop: lola_closed_loop (fast)")
     env.add_argument("--horizon-s", type=float, default=0.8, metavar="S",

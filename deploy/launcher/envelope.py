@@ -1,8 +1,11 @@
 """The `envelope` verb: the largest push each stabilizer mode survives, per direction.
 
 For every direction and stabilizer mode a bisection over the push force finds the largest
-impulse (force x duration) after which the robot did not fall (metrics.json `fell`), to a
-tolerance. The push acts horizontally at the torso, `direction` degrees from +x towards +y,
+impulse (force x duration) the robot survived, to a tolerance. Survived: it did not fall
+(metrics.json `fell`) and it stood up again: its true |inclination| over the run's last
+RECOVERED_WINDOW_S stays below --recovered-deg. A robot still leaning 30 deg and falling when the
+run ends (3 s after the push) is not a survival (measured: runs at the limit of mpc and of the
+heuristic that counted as survived before). The push acts horizontally at the torso, `direction` degrees from +x towards +y,
 and starts `phase` step times after a liftoff in steady state (the first liftoff at least 3 s
 after the first one). Beside each result: the LIPM capturability bound for the same robot,
 timing and step limits (tools/envelope/lipm_bound.py; deploy/README.md derives it).
@@ -43,6 +46,8 @@ MODE_NAMES = {0: "off", 1: "heuristic", 2: "mpc"}
 STEADY_AFTER_S = 3.0      # the push comes after at least this much stepping
 MAX_FORCE_N = 5000.0      # the scenario schema's limit
 LIFTOFF_CHECK_TICKS = {"graph": 2, "closed_loop": 20}  # planned contacts vs swing height onset
+RECOVERED_WINDOW_S = 0.2  # the end of a run whose inclination tells whether it stood up again
+CHECK_ROUNDS = 4          # re-bisections after a failure below the limit (--check-below)
 
 
 class EnvelopeError(Exception):
@@ -187,6 +192,24 @@ def stabilizer_ran(run_dir, metrics, backend):
     return "no stabilizer output"
 
 
+def final_inclination_deg(run_dir, backend):
+    """The largest true |inclination| (either axis) over the run's last RECOVERED_WINDOW_S [deg]
+    (closed_loop.csv true_phi_x/y, log.csv incl_x/y: radians); None without a log."""
+    name, columns = (("closed_loop.csv", ("true_phi_x", "true_phi_y")) if backend == "closed_loop"
+                     else ("log.csv", ("incl_x", "incl_y")))
+    path = os.path.join(run_dir, name)
+    if not os.path.exists(path):
+        return None
+    window = int(round(RECOVERED_WINDOW_S / TICK_S))
+    last = []
+    with open(path, newline="", encoding="utf-8") as stream:
+        for row in csv.DictReader(stream):
+            last.append(max(abs(float(row[c])) for c in columns))
+            if len(last) > window:
+                last.pop(0)
+    return math.degrees(max(last)) if last else None
+
+
 def _liftoffs(run_dir, backend):
     """[(tick, side)] of the planned liftoffs of a baseline run."""
     found = []
@@ -227,6 +250,10 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--duration-s: must be in [0.001, 1] s")
     if args.tolerance_Ns <= 0:
         raise EnvelopeError("--tolerance-Ns: must be > 0")
+    if not getattr(args, "recovered_deg", 10.0) > 0:
+        raise EnvelopeError("--recovered-deg: must be > 0")
+    if getattr(args, "check_below", 0) < 0:
+        raise EnvelopeError("--check-below: must be >= 0")
     for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
         path = getattr(args, name, None)
         if not path:
@@ -293,7 +320,8 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         "gait": args.gait, "backend": args.backend, "stabilizer_modes": modes, "directions_deg": directions,
         "push": {"duration_s": args.duration_s, "phase": args.phase, "link": "torso",
                  "start_s": push_start_s, "horizontal": True},
-        "tolerance_Ns": args.tolerance_Ns, "timing": timing,
+        "tolerance_Ns": args.tolerance_Ns, "recovered_deg": args.recovered_deg,
+        "check_below": args.check_below, "timing": timing,
         "lipm": dict(lipm_bound.describe(robot, gait, push),
                      bound_Ns={f"{d:g}": bounds[d] for d in directions},
                      curve=[[a, lipm_bound.max_impulse(math.radians(a), robot, gait, push)]
@@ -324,12 +352,16 @@ def _bisect(ctx, mode, direction, bound, push_start_s):
                 "offset_m": [0.0, 0.0, 0.0]}
         r = _run(ctx, name, mode, push)
         m = r["metrics"]
-        runs.append({"force_N": force, "impulse_Ns": force * args.duration_s, "fell": bool(m.get("fell")),
+        fell = bool(m.get("fell"))
+        final = None if fell else final_inclination_deg(r["dir"], args.backend)
+        survived = not fell and final is not None and final < args.recovered_deg
+        runs.append({"force_N": force, "impulse_Ns": force * args.duration_s, "fell": fell,
+                     "final_inclination_deg": final, "survived": survived,
                      "fall_time_s": m.get("fall_time_s"),
                      "max_abs_inclination_deg": m.get("max_abs_inclination_deg"),
                      "stabilizer": r["stabilizer"], "dir": os.path.relpath(r["dir"], ctx["out"]),
                      "wall_s": round(r["wall_s"], 2)})
-        return not m.get("fell")
+        return survived
 
     survived, fell = 0.0, None   # the baseline (0 N) survived
     force = args.start_force_N or max(0.5 * bound / args.duration_s, 2.0 * args.tolerance_Ns / args.duration_s)
@@ -342,17 +374,39 @@ def _bisect(ctx, mode, direction, bound, push_start_s):
             force = min(2.0 * force, MAX_FORCE_N)
         else:
             fell = force
-    while fell is not None and (fell - survived) * args.duration_s > args.tolerance_Ns:
-        middle = 0.5 * (survived + fell)
-        if attempt(middle):
-            survived = middle
-        else:
-            fell = middle
+    def narrow(survived, fell):
+        while fell is not None and (fell - survived) * args.duration_s > args.tolerance_Ns:
+            middle = 0.5 * (survived + fell)
+            if attempt(middle):
+                survived = middle
+            else:
+                fell = middle
+        return survived, fell
+
+    survived, fell = narrow(survived, fell)
+    # The bisection assumes that a larger push is never easier. It is not always so (measured:
+    # mpc at 90 deg survived 90-95 N but not 75-85 N), so pushes below the limit are tried too,
+    # at 0.6, 0.7, ... of it; a failure there becomes the new upper end.
+    for _ in range(CHECK_ROUNDS):
+        failure = None
+        for k in range(1, args.check_below + 1):
+            force = survived * (0.5 + 0.5 * k / (args.check_below + 1))
+            if any(abs(force - r["force_N"]) < 1e-6 for r in runs):
+                continue
+            if not attempt(force):
+                failure = force
+                break
+        if failure is None:
+            break
+        fell = failure
+        survived = max((r["force_N"] for r in runs if r["survived"] and r["force_N"] < failure), default=0.0)
+        survived, fell = narrow(survived, fell)
+    fell = min((r["force_N"] for r in runs if not r["survived"]), default=None)
     impulse = survived * args.duration_s
-    monotone = all((r["force_N"] <= survived) != r["fell"] for r in runs)
+    monotone = all((r["force_N"] <= survived) == r["survived"] for r in runs)
     kinds = sorted({r["stabilizer"] for r in runs})
     return {"stabilizer_mode": mode, "direction_deg": direction, "max_impulse_Ns": impulse,
-            "max_force_N": survived, "lowest_fall_force_N": fell,
+            "max_force_N": survived, "lowest_fall_force_N": fell,  # the lowest failure: a fall or not upright
             "lipm_bound_Ns": bound, "fraction_of_bound": impulse / bound if bound > 0 else None,
             "monotone": monotone, "stabilizer_ran": "; ".join(kinds), "runs": runs}
 
@@ -373,7 +427,9 @@ def table(document):
     lines.append("")
     lines.append(f"push: {push['duration_s']:g} s at the torso, horizontal, {push['phase']:g} step after a liftoff "
                  f"of the {lipm['swing_side']} foot, t = {push['start_s']:.3f} s; tolerance "
-                 f"{document['tolerance_Ns']:g} N s; (!) = a fall below or a survival above the limit")
+                 f"{document['tolerance_Ns']:g} N s; survived: no fall and |inclination| < "
+                 f"{document['recovered_deg']:g} deg over the last {RECOVERED_WINDOW_S:g} s; "
+                 f"(!) = a failure below or a survival above the limit")
     lines.append(f"LIPM bound: m {lipm['mass_kg']:.1f} kg, h {lipm['com_height_m']:.3f} m, sole "
                  f"{lipm['sole_m'][0]:.2f} x {lipm['sole_m'][1]:.2f} m, step {lipm['step_time_s']:g} s "
                  f"(double support {lipm['double_support_ratio']:g}), steps x {lipm['step_x_m'][0]:g}..+"

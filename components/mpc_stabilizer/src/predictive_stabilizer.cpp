@@ -431,7 +431,10 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
     const Eigen::Vector2d e = model.com_error(xt.head<4>(), solver.applied_inputs(H, k1, 0.0, H.offset_start));
     const double dx = e[0] + ratio * xt[4], dv = e[1] + ratio * xt[5];
-    p = config_.heuristic_gain * (dx + time_constant * dv);
+    // The baseline's k_1 is tuned by its own envelope; the mpc's start is a separate figure,
+    // so tuning the baseline does not change the mpc.
+    const double k1_gain = mode_ == StabilizerMode::kHeuristic ? config_.heuristic_gain : config_.initial_step_gain;
+    p = k1_gain * (dx + time_constant * dv);
   }
   p = std::clamp(p, H.parameter_min, H.parameter_max);
 

@@ -4,9 +4,12 @@
 set(LOLA_PYTHON /usr/bin/python3)
 set(envelope_env "SKIP_DEFAULT_XML_FILE=1;LOLA_COMPOSE_NO_BUILD=1;LOLA_BIN_DIR=$<TARGET_FILE_DIR:lola_sim>")
 
-# The bound against a brute-force LIPM simulation; the plots on synthetic runs.
+# The bound against a brute-force LIPM simulation; the search on made-up robots; the plots on
+# synthetic runs.
 add_test(NAME envelope.LipmBound COMMAND ${LOLA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lipm_bound_test.py)
 set_tests_properties(envelope.LipmBound PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME envelope.Bisection COMMAND ${LOLA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bisection_test.py)
+set_tests_properties(envelope.Bisection PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME envelope.Plots COMMAND ${LOLA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py)
 set_tests_properties(envelope.Plots PROPERTIES LABELS unit TIMEOUT 180)
 

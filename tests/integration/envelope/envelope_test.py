@@ -46,7 +46,7 @@ def main(argv):
     out = args.keep or tempfile.mkdtemp(prefix="lola-envelope-")
     command = [os.path.join(ROOT, "deploy", "compose"), "envelope", "--directions-deg",
                ",".join(f"{d:g}" for d in DIRECTIONS), "--stabilizer", "off", "--duration-s", str(DURATION_S),
-               "--tolerance-Ns", str(TOLERANCE_NS), "--backend", args.backend, "--out", out]
+               "--tolerance-Ns", str(TOLERANCE_NS), "--check-below", "1", "--backend", args.backend, "--out", out]
     if args.domain is not None:
         command += ["--domain", str(args.domain)]
     env = dict(os.environ, LOLA_COMPOSE_NO_BUILD="1")
@@ -59,8 +59,8 @@ def main(argv):
     check("LIPM bound" in done.stdout and "stabilizer that ran" in done.stdout, "no table on stdout")
     with open(os.path.join(out, "envelope.json"), encoding="utf-8") as stream:
         d = json.load(stream)
-    for key in ("gait", "backend", "stabilizer_modes", "directions_deg", "push", "tolerance_Ns", "timing", "lipm",
-                "results"):
+    for key in ("gait", "backend", "stabilizer_modes", "directions_deg", "push", "tolerance_Ns", "recovered_deg",
+                "timing", "lipm", "results"):
         check(key in d, f"envelope.json has no '{key}'")
     check(d["backend"] == args.backend and d["stabilizer_modes"] == ["off"], "backend or modes")
     check(d["directions_deg"] == DIRECTIONS, f"directions {d['directions_deg']}")
@@ -88,22 +88,29 @@ def main(argv):
         runs = r["runs"]
         check(runs, f"{name}: no runs")
         for run in runs:
-            for key in ("force_N", "impulse_Ns", "fell", "max_abs_inclination_deg", "stabilizer"):
+            for key in ("force_N", "impulse_Ns", "fell", "final_inclination_deg", "survived",
+                        "max_abs_inclination_deg", "stabilizer"):
                 check(key in run, f"{name}: a run without '{key}'")
-            check(isinstance(run["fell"], bool), f"{name}: fell is not a bool")
+            check(isinstance(run["fell"], bool) and isinstance(run["survived"], bool), f"{name}: not bools")
             incl = run["max_abs_inclination_deg"]
             check(finite(incl["x"]) and finite(incl["y"]), f"{name}: inclination {incl}")
+            # survived: no fall, and upright again at the end of the run
+            final = run["final_inclination_deg"]
+            check(run["survived"] == (not run["fell"] and final is not None and final < d["recovered_deg"]),
+                  f"{name}: survived {run['survived']} with fell {run['fell']}, final {final} deg")
+            if not run["fell"]:
+                check(finite(final) and final <= max(incl["x"], incl["y"]) + 1e-6, f"{name}: final {final} deg")
         limit = r["max_force_N"]
         above = [run for run in runs if run["force_N"] > limit]
-        check(any(run["fell"] for run in above), f"{name}: no run above {limit} N fell")
-        check(all(not run["fell"] for run in runs if run["force_N"] <= limit), f"{name}: a fall at or below the limit")
+        check(any(not run["survived"] for run in above), f"{name}: every run above {limit} N survived")
+        check(all(run["survived"] for run in runs if run["force_N"] <= limit), f"{name}: a failure at or below the limit")
         if limit > 0:
-            check(any(run["force_N"] == limit and not run["fell"] for run in runs), f"{name}: the limit was not run")
+            check(any(run["force_N"] == limit and run["survived"] for run in runs), f"{name}: the limit was not run")
         else:
             check(t["baseline"]["max_abs_inclination_deg"] is not None, f"{name}: no baseline")
         check((r["lowest_fall_force_N"] - limit) * DURATION_S <= TOLERANCE_NS + 1e-9, f"{name}: not to the tolerance")
-        check(r["lowest_fall_force_N"] == min(run["force_N"] for run in runs if run["fell"]),
-              f"{name}: lowest fall")
+        check(r["lowest_fall_force_N"] == min(run["force_N"] for run in runs if not run["survived"]),
+              f"{name}: lowest failure")
         check(r["monotone"] is True, f"{name}: not monotone")
         print(f"{name}: {r['max_impulse_Ns']:.1f} N s of a {bound:.1f} N s bound, {len(runs)} runs, "
               f"{r['stabilizer_ran']}")

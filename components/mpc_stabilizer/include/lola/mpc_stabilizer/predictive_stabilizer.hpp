@@ -81,7 +81,8 @@ struct PredictiveStabilizerConfig {
   double horizon_s = 0.8;              // T_opt [s] (one step time; Fig. 7: 0.72, 0.96)
   double euler_step_s = 0.003;         // h [s]
   int apply_delay_ticks = 4;           // L: the result applies at tick + L [ticks]
-  double heuristic_gain = 0.6;         // k_1 of (21) [-]
+  double heuristic_gain = 0.6;         // k_1 of (21) in mode heuristic [-]
+  double initial_step_gain = 0.6;      // k_1 of (21) for mpc's Delta L^0 [-]
   double freeze_before_touchdown_s = 0.1;  // Delta L frozen this close to the touchdown [s]
   double max_step_offset = 0.15;       // |Delta L| (sagittal; lateral outward) [m]
   double max_step_inward = 0.03;       // lateral Delta L towards the stance foot [m]
@@ -112,7 +113,8 @@ struct PredictiveStabilizerConfig {
     v.field("horizon_s", horizon_s, "T_opt [s]", config::Range{0.05, 2.0});
     v.field("euler_step_s", euler_step_s, "h [s]", config::Range{1e-4, 0.05});
     v.field("apply_delay_ticks", apply_delay_ticks, "L [ticks]", config::Range{0, 100});
-    v.field("heuristic_gain", heuristic_gain, "k_1 of (21)", config::Range{0.0, 2.0});
+    v.field("heuristic_gain", heuristic_gain, "k_1 of (21), mode heuristic", config::Range{0.0, 2.0});
+    v.field("initial_step_gain", initial_step_gain, "k_1 of (21) for mpc's Delta L^0", config::Range{0.0, 2.0});
     v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 1.0});
     v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 0.5});
     v.field("max_step_inward", max_step_inward, "[m]", config::Range{0.0, 0.3});
