@@ -419,8 +419,8 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
     // what they were at the touchdown, relative to the hold (a re-anchored plan makes no jump).
     double released = 0.0, released_rate = 0.0;
     if (config_.landed_release_s > 0.0) {
-      const double s =
-          std::min(1.0, static_cast<double>(tick - f.touchdown_tick) * dt_ / config_.landed_release_s);
+      const double s = std::min(
+          1.0, static_cast<double>(tick - f.touchdown_tick) * dt_ / config_.landed_release_s);
       released = smootherstep(s);
       released_rate = s < 1.0 ? smootherstep_rate(s) / config_.landed_release_s : 0.0;
     }
@@ -438,12 +438,16 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
       }
       if (config_.stance_settle_yaw_rate > 0.0) {
         const auto yaw_of = [](const Eigen::Quaterniond& q) {
-          return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+          return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                            1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
         };
-        double d = std::remainder(yaw_of(planned_orientation) - yaw_of(f.hold_orientation), 2.0 * M_PI);
+        double d =
+            std::remainder(yaw_of(planned_orientation) - yaw_of(f.hold_orientation), 2.0 * M_PI);
         const double most = config_.stance_settle_yaw_rate * dt_;
         d = std::clamp(d, -most, most);
-        f.hold_orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(d, Eigen::Vector3d::UnitZ())) * f.hold_orientation).normalized();
+        f.hold_orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(d, Eigen::Vector3d::UnitZ())) *
+                              f.hold_orientation)
+                                 .normalized();
         settle_yaw_rate = d / dt_;
       }
     }
@@ -456,11 +460,13 @@ void StabilizerModification::update_foot(int side, uint64_t tick,
     o.velocity = height_rate + settle_velocity - planned.velocity;
     o.acceleration = -planned.acceleration;
     o.rotation = log_rotation(f.stance_orientation * planned_orientation.conjugate());
-    o.rotation_rate = -released_rate * f.hold_tilt + Eigen::Vector3d(0.0, 0.0, settle_yaw_rate - planned.yaw_rate);
+    o.rotation_rate = -released_rate * f.hold_tilt +
+                      Eigen::Vector3d(0.0, 0.0, settle_yaw_rate - planned.yaw_rate);
     target.position = f.stance_position;
     target.orientation = f.stance_orientation;
     target.linear_velocity = height_rate + settle_velocity;
-    target.angular_velocity = -released_rate * f.hold_tilt + Eigen::Vector3d(0.0, 0.0, settle_yaw_rate);
+    target.angular_velocity =
+        -released_rate * f.hold_tilt + Eigen::Vector3d(0.0, 0.0, settle_yaw_rate);
   }
   f.stance = stance;
 }

@@ -433,7 +433,8 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     const double dx = e[0] + ratio * xt[4], dv = e[1] + ratio * xt[5];
     // The baseline's k_1 is tuned by its own envelope; the mpc's start is a separate figure,
     // so tuning the baseline does not change the mpc.
-    const double k1_gain = mode_ == StabilizerMode::kHeuristic ? config_.heuristic_gain : config_.initial_step_gain;
+    const double k1_gain =
+        mode_ == StabilizerMode::kHeuristic ? config_.heuristic_gain : config_.initial_step_gain;
     p = k1_gain * (dx + time_constant * dv);
   }
   p = std::clamp(p, H.parameter_min, H.parameter_max);

@@ -385,7 +385,8 @@ TEST(SimBus, InLockstepTheNewestCommandForATickIsApplied) {
 // A bad command after the good one for the same tick (a stray writer's) is refused on its own:
 // the good one is applied, as if the bad one had not come.
 TEST(SimBus, InLockstepABadCommandAfterAGoodOneDoesNotTakeItsTick) {
-  const State good_then_bad = first_tick_after(148, {0.3, std::numeric_limits<double>::quiet_NaN()});
+  const State good_then_bad =
+      first_tick_after(148, {0.3, std::numeric_limits<double>::quiet_NaN()});
   const State good_only = first_tick_after(146, {0.3});
   EXPECT_EQ(good_then_bad.joint_position(), good_only.joint_position());
   EXPECT_EQ(good_then_bad.joint_velocity(), good_only.joint_velocity());

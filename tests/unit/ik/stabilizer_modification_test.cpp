@@ -172,7 +172,8 @@ TEST_P(SwingFootLanding, ReachesTheTargetAtTouchdownAtRestThenReleasesHeightAndT
   const uint64_t touchdown = tick_at(0.8);
   Eigen::Vector3d landed = Eigen::Vector3d::Zero();
   Eigen::Quaterniond landed_orientation = Eigen::Quaterniond::Identity();
-  const uint64_t release_end = touchdown + static_cast<uint64_t>(std::lround(config.landed_release_s / kTick));
+  const uint64_t release_end =
+      touchdown + static_cast<uint64_t>(std::lround(config.landed_release_s / kTick));
   JumpMeter jumps;
   for (uint64_t k = tick_at(0.0); k <= tick_at(2.5); ++k) {
     offer_stream(run, k, tick_at(0.3), tick_at(1.5), make);
@@ -205,7 +206,8 @@ TEST_P(SwingFootLanding, ReachesTheTargetAtTouchdownAtRestThenReleasesHeightAndT
       ASSERT_EQ((p - landed).head<2>().norm(), 0.0) << k;
       ASSERT_EQ(run.targets.feet[kRight].linear_velocity.head<2>().norm(), 0.0);
       const Eigen::Quaterniond& q = run.targets.feet[kRight].orientation;
-      const Eigen::AngleAxisd turned(q * landed_orientation.conjugate());  // about a horizontal axis only
+      const Eigen::AngleAxisd turned(
+          q * landed_orientation.conjugate());  // about a horizontal axis only
       ASSERT_LE(std::abs(turned.angle() * turned.axis().z()), 1e-12) << k;
       if (!released) {
         ASSERT_EQ((p - landed).norm(), 0.0) << k;
@@ -218,7 +220,8 @@ TEST_P(SwingFootLanding, ReachesTheTargetAtTouchdownAtRestThenReleasesHeightAndT
         ASSERT_LE(std::abs(p.z() - run.ideal.feet[kRight].position.z()), 1e-12) << k;
         ASSERT_EQ(run.targets.feet[kRight].linear_velocity.norm(), 0.0) << k;
         const Eigen::Vector3d up = q * Eigen::Vector3d::UnitZ();
-        const Eigen::Vector3d planned_up = run.ideal.feet[kRight].orientation * Eigen::Vector3d::UnitZ();
+        const Eigen::Vector3d planned_up =
+            run.ideal.feet[kRight].orientation * Eigen::Vector3d::UnitZ();
         ASSERT_LE((up - planned_up).norm(), 1e-9) << k;
       }
     }
@@ -234,7 +237,8 @@ TEST_P(SwingFootLanding, ReachesTheTargetAtTouchdownAtRestThenReleasesHeightAndT
 
 INSTANTIATE_TEST_SUITE_P(StabilizerModification, SwingFootLanding, ::testing::Values(0.0, 0.2),
                          [](const ::testing::TestParamInfo<double>& info) {
-                           return info.param > 0.0 ? std::string("HeightAndTiltReleased") : std::string("AllHeld");
+                           return info.param > 0.0 ? std::string("HeightAndTiltReleased")
+                                                   : std::string("AllHeld");
                          });
 
 TEST(StabilizerModification, RetargetingTheSwingFootIsC2) {
@@ -293,11 +297,12 @@ TEST_P(LandedFoot, DoesNotJumpWhenTheReanchoredPlanMovesIt) {
   Drive run(config);
   const Eigen::Vector2d offset(0.03, -0.02);
   const Eigen::Vector2d odometry_error(0.004, -0.001);  // the actual landing per leg odometry
-  const double yaw_error = 0.02;                       // [rad], likewise
+  const double yaw_error = 0.02;                        // [rad], likewise
   const double yaw_rate = config.stance_settle_yaw_rate;
   const auto make = [&](uint64_t at) { return command(at, Eigen::Vector2d::Zero(), 10, offset); };
   const auto heading = [](const Eigen::Quaterniond& q) {
-    return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+    return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                      1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
   };
   Eigen::Vector3d landed = Eigen::Vector3d::Zero(), previous = Eigen::Vector3d::Zero();
   double landed_heading = 0.0, previous_heading = 0.0;
@@ -320,9 +325,12 @@ TEST_P(LandedFoot, DoesNotJumpWhenTheReanchoredPlanMovesIt) {
         ASSERT_EQ(yaw, landed_heading) << k;
       } else {
         ASSERT_LE((p - previous).norm(), speed * kTick + 1e-12) << k;
-        ASSERT_LE((p - previous - kTick * run.targets.feet[kRight].linear_velocity).norm(), 1e-12) << k;
+        ASSERT_LE((p - previous - kTick * run.targets.feet[kRight].linear_velocity).norm(), 1e-12)
+            << k;
         ASSERT_LE(std::abs(yaw - previous_heading), yaw_rate * kTick + 1e-12) << k;
-        ASSERT_NEAR(yaw - previous_heading, kTick * run.targets.feet[kRight].angular_velocity.z(), 1e-12) << k;
+        ASSERT_NEAR(yaw - previous_heading, kTick * run.targets.feet[kRight].angular_velocity.z(),
+                    1e-12)
+            << k;
       }
     }
     previous = p;

@@ -39,10 +39,11 @@ inline std::vector<pattern::Segment> through(const std::vector<std::array<double
 }
 
 /// The plan of the file comment; `shift` moves step 10's landing and every later pose of the
-/// right foot and of the following steps by (dx, dy) (a re-anchored revision).
-inline pattern::WalkingPattern stepping_plan(
-    uint32_t revision = 1, const Eigen::Vector2d& shift = Eigen::Vector2d::Zero(),
-    double right_yaw_shift = 0.0) {
+/// right foot and of the following steps by (dx, dy) (a re-anchored revision), and
+/// `right_yaw_shift` turns the right foot's heading from step 10's landing on.
+inline pattern::WalkingPattern stepping_plan(uint32_t revision = 1,
+                                             const Eigen::Vector2d& shift = Eigen::Vector2d::Zero(),
+                                             double right_yaw_shift = 0.0) {
   using pattern::Channel;
   std::array<std::vector<pattern::Segment>, pattern::kChannelCount> ch;
   ch[pattern::channel_index(Channel::kComZ)] = through({{-1.0, 0.9}, {5.0, 0.9}});

@@ -163,7 +163,7 @@ struct StabilizerModificationConfig {
       0.06;  // command in force older than this (from its apply_tick): fade out [s]
   double freeze_before_touchdown_s = 0.1;  // later commands leave the swing target as it is [s]
   double landed_release_s = 0.2;  // a landed foot's height and tilt back to the plan [s]; 0: held
-  double stance_settle_speed = 0.02;    // a stance foot's held position to the plan's [m/s]; 0: held
+  double stance_settle_speed = 0.02;  // a stance foot's held position to the plan's [m/s]; 0: held
   double stance_settle_yaw_rate = 0.1;  // its held heading to the plan's [rad/s]; 0: held
   // r = m_b / M, the share of the mass that moves with Delta x_b [-]; 0: from the robot model
   // (body_mass_ratio(robot): 1 - 2 m_f / M).
@@ -177,9 +177,11 @@ struct StabilizerModificationConfig {
     v.field("fade_time_s", fade_time_s, "[s]", config::Range{0.001, 10.0});
     v.field("stale_after_s", stale_after_s, "[s]", config::Range{0.001, 10.0});
     v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 2.0});
-    v.field("landed_release_s", landed_release_s, "[s], 0: held for the stance", config::Range{0.0, 2.0});
+    v.field("landed_release_s", landed_release_s, "[s], 0: held for the stance",
+            config::Range{0.0, 2.0});
     v.field("stance_settle_speed", stance_settle_speed, "[m/s], 0: held", config::Range{0.0, 1.0});
-    v.field("stance_settle_yaw_rate", stance_settle_yaw_rate, "[rad/s], 0: held", config::Range{0.0, 5.0});
+    v.field("stance_settle_yaw_rate", stance_settle_yaw_rate, "[rad/s], 0: held",
+            config::Range{0.0, 5.0});
     v.field("body_mass_ratio", body_mass_ratio, "m_b / M [-], 0: from the robot model",
             config::Range{0.0, 1.0});
     v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 1.0});

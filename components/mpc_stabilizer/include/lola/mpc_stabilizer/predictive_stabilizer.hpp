@@ -113,8 +113,10 @@ struct PredictiveStabilizerConfig {
     v.field("horizon_s", horizon_s, "T_opt [s]", config::Range{0.05, 2.0});
     v.field("euler_step_s", euler_step_s, "h [s]", config::Range{1e-4, 0.05});
     v.field("apply_delay_ticks", apply_delay_ticks, "L [ticks]", config::Range{0, 100});
-    v.field("heuristic_gain", heuristic_gain, "k_1 of (21), mode heuristic", config::Range{0.0, 2.0});
-    v.field("initial_step_gain", initial_step_gain, "k_1 of (21) for mpc's Delta L^0", config::Range{0.0, 2.0});
+    v.field("heuristic_gain", heuristic_gain, "k_1 of (21), mode heuristic",
+            config::Range{0.0, 2.0});
+    v.field("initial_step_gain", initial_step_gain, "k_1 of (21) for mpc's Delta L^0",
+            config::Range{0.0, 2.0});
     v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 1.0});
     v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 0.5});
     v.field("max_step_inward", max_step_inward, "[m]", config::Range{0.0, 0.3});
