@@ -5,9 +5,9 @@ impulse (force x duration) the robot survived, to a tolerance. Survived: it did 
 (metrics.json `fell`) and it stood up again: its true |inclination| over the run's last
 RECOVERED_WINDOW_S stays below --recovered-deg. A robot still leaning 30 deg and falling when the
 run ends (3 s after the push) is not a survival (measured: runs at the limit of mpc and of the
-heuristic that counted as survived before). The push acts horizontally at the torso, `direction` degrees from +x towards +y,
-and starts `phase` step times after a liftoff in steady state (the first liftoff at least 3 s
-after the first one). Beside each result: the LIPM capturability bound for the same robot,
+heuristic that counted as survived before). The push acts horizontally at the torso,
+`direction` degrees from +x towards +y, and starts `phase` step times after a liftoff in steady
+state (the first liftoff at least 3 s after the first one). Beside each result: the LIPM capturability bound for the same robot,
 timing and step limits (tools/envelope/lipm_bound.py; deploy/README.md derives it).
 
 Step timing (deploy/README.md, "compose envelope"): predicted from the configs -- the scenario
@@ -250,9 +250,9 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--duration-s: must be in [0.001, 1] s")
     if args.tolerance_Ns <= 0:
         raise EnvelopeError("--tolerance-Ns: must be > 0")
-    if not getattr(args, "recovered_deg", 10.0) > 0:
+    if not args.recovered_deg > 0:
         raise EnvelopeError("--recovered-deg: must be > 0")
-    if getattr(args, "check_below", 0) < 0:
+    if args.check_below < 0:
         raise EnvelopeError("--check-below: must be >= 0")
     for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
         path = getattr(args, name, None)

@@ -417,7 +417,7 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(phi, phid) : -1.0;
   if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
     const std::vector<double>& up = previous_.u[du];
-    const double bound = H.u_max < 0.0 ? config_.solver.u_max : H.u_max;
+    const double bound = solver.u_bound(H);
     for (int k = 0; k < n; ++k) {
       const auto j = static_cast<std::size_t>(std::floor((k * h + elapsed) / previous_.u_step_s + 1e-9));
       u[static_cast<std::size_t>(k)] = j < up.size() ? std::clamp(up[j], -bound, bound) : 0.0;

@@ -150,13 +150,14 @@ class MpcSolver {
   const PredictionModel& model() const { return model_; }
   const CostWeights& weights() const { return weights_; }
   const SolverConfig& config() const { return config_; }
+  /// U's |u| limit for `horizon`: its u_max (a gate), at most the config's; < 0: the config's.
+  double u_bound(const Horizon& horizon) const;
   void set_weights(const CostWeights& w) { weights_ = w; }
   void set_config(const SolverConfig& c) { config_ = c; }
 
  private:
   template <bool kGradient>
   double forward(const Horizon& horizon, const double* u, double p);
-  double u_bound(const Horizon& horizon) const;  // U's |u| limit for this horizon
   void project(const Horizon& horizon, double* u, double& p) const;
   double trial(const Horizon& horizon, const double* u, double p, const double* s_u, double s_p,
                double alpha, double* u_out, double& p_out);
