@@ -23,6 +23,13 @@ u_gate:                        # when u may act (README "Walking with the stabil
   lean_full_rad: 0.07          # fully open [rad] (4 deg)
   rate_time_s: 0.1             # [s]
   walking_stride_m: 0.05       # the plan walks if the modified step and its foot's next one are farther apart [m]
+nominal_gait:                  # the cost's reference: the model's prediction of the undisturbed gait from its learned state at this phase of the step (nominal_gait.hpp; README "The nominal gait as the cost's reference": no gain, so off)
+  directions: none             # none | sagittal | lateral | both
+  bin_s: 0.02                  # phase resolution [s]
+  max_phase_s: 1.2             # longest time to touchdown kept [s]
+  learning_rate: 0.2           # weight of a new sample [-]
+  learn_below_rad: 0.035       # learned only below this lean deviation |dphi + rate_time_s dphidot| [rad] (2 deg)
+  rate_time_s: 0.1             # [s]
 time_mode: realtime            # --lockstep / --realtime override it
 period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model

@@ -6,6 +6,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(lola_mpc
   src/horizon_builder.cpp
   src/mpc_solver.cpp
+  src/nominal_gait.cpp
   src/predictive_stabilizer.cpp
   src/prediction_model.cpp)
 target_include_directories(lola_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

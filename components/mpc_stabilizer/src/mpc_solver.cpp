@@ -12,6 +12,7 @@ namespace lola::mpc_stabilizer {
 void Horizon::reserve(int max_steps) {
   const std::size_t n = static_cast<std::size_t>(max_steps) + 1;
   motion.reserve(n);
+  reference.reserve(n);
   blend.reserve(n);
   blend_rate.reserve(n);
   blend_acceleration.reserve(n);
@@ -25,6 +26,7 @@ void Horizon::set_steps(int n) {
   steps = n;
   const std::size_t size = static_cast<std::size_t>(n) + 1;
   motion.resize(size);
+  reference.resize(size, State::Zero());
   for (std::vector<double>* v : {&blend, &blend_rate, &blend_acceleration, &follow_blend,
                                  &follow_blend_rate, &follow_blend_acceleration})
     v->resize(size);
@@ -88,6 +90,7 @@ double MpcSolver::forward(const Horizon& horizon, const double* u, double p) {
     else
       qdd = model_.evaluate<false>(x.head<4>(), in, nullptr, nullptr);
     State e = x;
+    if (horizon.use_reference) e -= horizon.reference[static_cast<std::size_t>(k)];
     e[4] -= p;
     double l = w.r * u[k] * u[k];
     for (int i = 0; i < 6; ++i) l += q[i] * e[i] * e[i];
@@ -101,6 +104,7 @@ double MpcSolver::forward(const Horizon& horizon, const double* u, double p) {
     next[5] = x[5] + h * u[k];
   }
   State e = x_[static_cast<std::size_t>(n)];
+  if (horizon.use_reference) e -= horizon.reference[static_cast<std::size_t>(n)];
   e[4] -= p;
   const double s[6] = {w.s_z, w.s_phi, w.s_zd, w.s_phid, w.s_dx, w.s_dxd};
   for (int i = 0; i < 6; ++i) j += s[i] * e[i] * e[i];
@@ -120,6 +124,7 @@ double MpcSolver::gradient(const Horizon& horizon, const double* u, double p, do
   const double q[6] = {w.q_z, w.q_phi, w.q_zd, w.q_phid, w.q_dx, w.q_dxd};
   const double s[6] = {w.s_z, w.s_phi, w.s_zd, w.s_phid, w.s_dx, w.s_dxd};
   State e = x_[static_cast<std::size_t>(n)];
+  if (horizon.use_reference) e -= horizon.reference[static_cast<std::size_t>(n)];
   e[4] -= p;
   State psi;
   for (int i = 0; i < 6; ++i) psi[i] = 2.0 * s[i] * e[i];
@@ -132,6 +137,7 @@ double MpcSolver::gradient(const Horizon& horizon, const double* u, double p, do
     // dJ/du_k and dJ/dp's share of step k use psi_{k+1}.
     g_u[k] = h * (2.0 * w.r * u[k] + body.col(2).dot(psi_q) + psi[5]);
     e = x_[static_cast<std::size_t>(k)];
+    if (horizon.use_reference) e -= horizon.reference[static_cast<std::size_t>(k)];
     e[4] -= p;
     g_p += h * (-2.0 * q[4] * e[4]);
     if (foot >= 0) {

@@ -148,7 +148,8 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
       mode_(StabilizerMode::kOff),
       steps_(horizon_steps(config)),
       solvers_{{MpcSolver(config_.sagittal, config_.weights, config_.solver, steps_),
-                MpcSolver(config_.lateral, config_.weights, config_.solver, steps_)}} {
+                MpcSolver(config_.lateral, config_.weights, config_.solver, steps_)}},
+      nominal_{{NominalGait(config.nominal_gait), NominalGait(config.nominal_gait)}} {
   if (!(masses.foot >= 0.0 && masses.body() > 0.0))
     throw std::invalid_argument("mpc_stabilizer: mass split M = " + std::to_string(masses.total) +
                                 " kg, m_f = " + std::to_string(masses.foot) + " kg leaves no body mass");
@@ -163,6 +164,12 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
   else throw std::invalid_argument("mpc_stabilizer: unknown u_gate.mode '" + config.u_gate.mode + "' (never | walking | always)");
   const std::string& eq = config.equilibrium_torque;
   equilibrium_ = {eq == "both" || eq == "sagittal", eq == "both" || eq == "lateral"};
+  const std::string& ng = config.nominal_gait.directions;
+  nominal_on_ = {ng == "both" || ng == "sagittal", ng == "both" || ng == "lateral"};
+  for (auto& z : zero_u_)
+    z.assign(static_cast<std::size_t>(steps_), 0.0);
+  for (auto& m : nominal_motion_)
+    m.resize(static_cast<std::size_t>(steps_) + 1);
   for (Horizon& h : horizons_) {
     h.reserve(steps_);
     h.set_steps(steps_);
@@ -178,6 +185,41 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
 PredictiveStabilizer::~PredictiveStabilizer() = default;
 
 void PredictiveStabilizer::reset() { previous_.valid = false; }
+
+void PredictiveStabilizer::set_nominal_reference(Direction d, int k1, Eigen::Vector2d& com_error) {
+  const SolveContext& c = context_;
+  const std::size_t du = static_cast<std::size_t>(direction_index(d));
+  Horizon& H = horizons_[du];
+  H.use_reference = false;
+  com_error.setZero();
+  if (!nominal_on_[du] || !c.step || predict_only_) return;
+  const int side = pattern::foot_index(c.step->side);
+  const double to_touchdown = c.step->t_touchdown_s - c.t_apply;
+  NominalGait& table = nominal_[du];
+  NominalGait::Vector4d nominal;
+  const bool known = table.lookup(side, to_touchdown, nominal);
+  const State x = H.initial;
+  table.learn(side, to_touchdown, x.head<4>());
+  if (!known) return;
+  // The undisturbed gait's prediction: from the nominal state, the plan unmodified (no CoM
+  // modification, no u, the foot landing where it is going now).
+  // Predicted on the plan's motion without the executed offsets (swapped in, no copy).
+  MpcSolver& solver = solvers_[du];
+  const double offset_start = H.offset_start;
+  H.motion.swap(nominal_motion_[du]);
+  H.offset_start = 0.0;
+  H.initial.head<4>() = nominal;
+  H.initial.tail<2>().setZero();
+  solver.cost(H, zero_u_[du].data(), 0.0);
+  const std::vector<State>& xn = solver.trajectory();
+  std::copy(xn.begin(), xn.begin() + H.steps + 1, H.reference.begin());
+  com_error = solver.model().com_error(xn[static_cast<std::size_t>(k1)].head<4>(),
+                                       solver.applied_inputs(H, k1, 0.0, 0.0));
+  H.motion.swap(nominal_motion_[du]);
+  H.offset_start = offset_start;
+  H.initial = x;
+  H.use_reference = true;
+}
 
 double PredictiveStabilizer::u_at(int d, uint64_t tick) const {
   if (!previous_.valid || previous_.mode != StabilizerMode::kMpc || tick < previous_.apply_tick) return 0.0;
@@ -282,6 +324,13 @@ void PredictiveStabilizer::set_motion(Direction d, int k, const pattern::Pattern
   ModelInputs& mi = horizons_[di].motion[static_cast<std::size_t>(k)];
   mi = model_inputs(sample, frame, d, masses_, in.foot_offsets);
   mi.external_torque = config_.predict_disturbance ? in.disturbance[di] : 0.0;
+  if (nominal_on_[di]) {  // the undisturbed gait: the plan's feet without executed offsets
+    static const std::array<Eigen::Vector3d, 2> kNoOffsets{Eigen::Vector3d::Zero(),
+                                                           Eigen::Vector3d::Zero()};
+    ModelInputs& nm = nominal_motion_[di][static_cast<std::size_t>(k)];
+    nm = model_inputs(sample, frame, d, masses_, kNoOffsets);
+    nm.external_torque = 0.0;
+  }
 }
 
 bool PredictiveStabilizer::plan_walks(const pattern::WalkingPattern& plan, const pattern::Footstep* step,
@@ -404,6 +453,9 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     H.parameter_min = H.parameter_max = 0.0;
   }
 
+  Eigen::Vector2d nominal_com_error;
+  set_nominal_reference(d, k1, nominal_com_error);
+
   std::vector<double>& u = r.u[du];
   const bool enabled = config_.directions == "both" ||
                        (config_.directions == "sagittal") == (d == Direction::kSagittal);
@@ -429,7 +481,10 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   if (step && !frozen && (mode_ == StabilizerMode::kHeuristic || !same_step)) {
     solver.cost(H, u.data(), H.offset_start);
     const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
-    const Eigen::Vector2d e = model.com_error(xt.head<4>(), solver.applied_inputs(H, k1, 0.0, H.offset_start));
+    // With a nominal gait, the deviation of the CoM error from the undisturbed gait's.
+    const Eigen::Vector2d e =
+        model.com_error(xt.head<4>(), solver.applied_inputs(H, k1, 0.0, H.offset_start)) -
+        nominal_com_error;
     const double dx = e[0] + ratio * xt[4], dv = e[1] + ratio * xt[5];
     // The baseline's k_1 is tuned by its own envelope; the mpc's start is a separate figure,
     // so tuning the baseline does not change the mpc.

@@ -92,6 +92,62 @@ TEST(MpcSolver, AdjointGradientMatchesCentralDifferencesAcrossContactSwitches) {
   EXPECT_LT(skipped, checked / 10);
 }
 
+// With a reference r_k in the cost (the nominal gait's prediction) the adjoint is as exact,
+// and the cost is that of x - r.
+TEST(MpcSolver, WithAReferenceTheGradientStillMatchesCentralDifferences) {
+  const ModelParameters p = test::test_model();
+  MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
+  test::StepInPlace gait;
+  gait.x0 = 0.1;
+  gait.x1 = -0.1;
+  Horizon h = gait.make(0.05, kSteps, pushed_state(p, 0.02, 0.1));
+  std::vector<double> u(kSteps, 0.05);
+  const double param = 0.02;
+  const double j_plain = solver.cost(h, u.data(), param);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (State& r : h.reference)
+    r << 0.0, 0.02 * uni(rng), 0.0, 0.1 * uni(rng), 0.0, 0.0;
+  h.use_reference = true;
+  EXPECT_NE(solver.cost(h, u.data(), param), j_plain);
+  std::vector<double> g(kSteps);
+  double g_p = 0.0;
+  solver.gradient(h, u.data(), param, g.data(), g_p);
+  const std::vector<int> base = branches(solver, h, u, param);
+  double g_max = 0.0;
+  for (double v : g)
+    g_max = std::max(g_max, std::abs(v));
+  const double eps = 1e-6;
+  int checked = 0;
+  for (int k = 0; k < kSteps; k += 7) {
+    std::vector<double> up = u, um = u;
+    up[static_cast<std::size_t>(k)] += eps;
+    um[static_cast<std::size_t>(k)] -= eps;
+    const double jp = solver.cost(h, up.data(), param);
+    const bool same_p = branches(solver, h, up, param) == base;
+    const double jm = solver.cost(h, um.data(), param);
+    if (!same_p || branches(solver, h, um, param) != base) continue;
+    EXPECT_LT(std::abs((jp - jm) / (2.0 * eps) - g[static_cast<std::size_t>(k)]) / g_max, 1e-6)
+        << "u_" << k;
+    ++checked;
+  }
+  const double jp = solver.cost(h, u.data(), param + eps);
+  const double jm = solver.cost(h, u.data(), param - eps);
+  const double fd = (jp - jm) / (2.0 * eps);
+  EXPECT_LT(std::abs(fd - g_p) / std::max(std::abs(fd), 1e-9), 1e-6)
+      << "Delta L: adjoint " << g_p << " fd " << fd;
+  EXPECT_GT(checked, 30);
+
+  // The reference is the trajectory of u = 0, p = 0 itself: that costs nothing.
+  std::vector<double> zero(kSteps, 0.0);
+  Horizon still = h;
+  solver.cost(still, zero.data(), 0.0);
+  std::copy(solver.trajectory().begin(), solver.trajectory().begin() + kSteps + 1,
+            still.reference.begin());
+  EXPECT_NEAR(solver.cost(still, zero.data(), 0.0), 0.0, 1e-12)
+      << "x = r, u = 0, p = 0 costs nothing";
+}
+
 // The step after the modified one moves with Delta L (the planner re-anchors it at the moved
 // foot): its share of dJ/dDelta L is exact too, and it changes the cost.
 TEST(MpcSolver, TheFollowingStepsShareOfTheGradientMatchesCentralDifferences) {

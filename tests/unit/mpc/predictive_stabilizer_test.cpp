@@ -162,6 +162,61 @@ TEST(PredictiveStabilizer, TheHeuristicStepsWithoutACoMModification) {
   EXPECT_EQ(r.stats[0].iterations, 0);
 }
 
+// nominal_gait: the state seen at a phase of the step is learned as the undisturbed gait, and
+// from then on only a deviation from it is answered. The same lean at the same phase again is
+// left alone (no step modification, u = 0), where the paper's cost modifies it; a lean beyond
+// it is answered.
+TEST(PredictiveStabilizer, WithANominalGaitTheLearnedLeanIsLeftAlone) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.nominal_gait.directions = "both";
+  PredictiveStabilizer stabilizer(c, s.masses);
+  const uint64_t tick = s.tick_in_swing(0.1);
+  const StabilizerInput lean = leaning(tick, 0.1, 0.15);
+  const StabilizerResult first = stabilizer.solve(lean, s.plan);  // learns the phase
+  ASSERT_TRUE(first.has_step);
+  EXPECT_GT(first.step_offset.norm(), 0.002) << "without a nominal gait the lean is answered";
+  stabilizer.reset();  // no warm start: what the second solve sees is its own
+  const StabilizerResult& again = stabilizer.solve(lean, s.plan);
+  EXPECT_LT(again.step_offset.norm(), 1e-9);
+  for (const auto& u : again.u)
+    EXPECT_TRUE(std::all_of(u.begin(), u.end(), [](double v) { return std::abs(v) < 1e-9; }));
+  EXPECT_LT(again.stats[0].initial_cost, 1e-12);
+
+  stabilizer.reset();
+  const StabilizerResult& pushed = stabilizer.solve(leaning(tick, 0.4, 0.15), s.plan);
+  EXPECT_GT(pushed.step_offset.x(), 0.005) << "a forward push beyond the nominal lean";
+}
+
+TEST(NominalGait, LearnsPerSideAndPhaseAndNotAPush) {
+  NominalGaitConfig c;
+  c.learning_rate = 0.5;
+  NominalGait table(c);
+  NominalGait::Vector4d x;
+  EXPECT_FALSE(table.lookup(0, 0.3, x)) << "nothing learned yet";
+  NominalGait::Vector4d lean(-0.01, 0.014, 0.0, 0.02);
+  EXPECT_TRUE(table.learn(0, 0.3, lean));
+  ASSERT_TRUE(table.lookup(0, 0.305, x)) << "the same 20 ms bin";
+  EXPECT_EQ(x, lean) << "a bin's first sample is taken as it is";
+  EXPECT_FALSE(table.lookup(1, 0.3, x)) << "the other side is its own";
+  EXPECT_FALSE(table.lookup(0, 0.34, x)) << "another phase";
+  NominalGait::Vector4d next(-0.01, 0.018, 0.0, 0.02);
+  EXPECT_TRUE(table.learn(0, 0.3, next));
+  table.lookup(0, 0.3, x);
+  EXPECT_NEAR(x[1], 0.016, 1e-12) << "averaged in with the learning rate";
+  NominalGait::Vector4d push(-0.01, 0.016 + 0.03, 0.0, 0.2);  // 0.03 + 0.1 s * 0.18 > 2 deg
+  EXPECT_FALSE(table.learn(0, 0.3, push));
+  table.lookup(0, 0.3, x);
+  EXPECT_NEAR(x[1], 0.016, 1e-12) << "a push is not learned as the gait";
+  EXPECT_FALSE(table.learn(1, 0.3, NominalGait::Vector4d(0.0, 0.05, 0.0, 0.0)))
+      << "nor as a first sample";
+  EXPECT_FALSE(table.learn(0, c.max_phase_s + 0.1, lean)) << "beyond the phases kept";
+  EXPECT_FALSE(table.learn(0, 0.3, NominalGait::Vector4d(0.0, std::nan(""), 0.0, 0.0)));
+  table.clear();
+  EXPECT_FALSE(table.lookup(0, 0.3, x));
+}
+
 // Within freeze_before_touchdown_s of the touchdown the step is not changed any more, however
 // the state changes: the swing foot is about to land where the last solve put it.
 TEST(PredictiveStabilizer, TheStepIsFrozenJustBeforeItsTouchdown) {

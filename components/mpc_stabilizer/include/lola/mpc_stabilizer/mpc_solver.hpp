@@ -7,11 +7,13 @@
 // [m/s^2], piecewise constant on the grid; parameter p = Delta L [m], the landing offset of the
 // modified foot. Explicit Euler with step h over N steps:
 //   x_{k+1} = x_k + h f(x_k, t_k, p, u_k),   k = 0 .. N-1
-//   J = sum_k h (e_k^T Q e_k + R u_k^2) + e_N^T S e_N,   e_k = x_k - [0, 0, 0, 0, p, 0]   (2)
+//   J = sum_k h (e_k^T Q e_k + R u_k^2) + e_N^T S e_N,   e_k = x_k - r_k - [0, 0, 0, 0, p, 0]   (2)
+// r_k is the horizon's reference (Horizon::reference; 0 without one: the paper's cost).
 // The gradient is the exact derivative of this discrete J (the discrete adjoint of the Euler
 // scheme; within a step the model's active contacts and saturation branch are those of x_k):
 //   psi_N = 2 S e_N,  psi_k = 2 h Q e_k + (I + h f_x,k)^T psi_{k+1}
-//   dJ/du_k = 2 h R u_k + h f_u,k^T psi_{k+1},   dJ/dp = sum_k (-2 h Q_44 e_k,4 + h f_p,k^T psi_{k+1}) - 2 S_44 e_N,4
+//   dJ/du_k = 2 h R u_k + h f_u,k^T psi_{k+1},   dJ/dp = sum_k (-2 h Q_44 e_k,4 + h f_p,k^T
+//   psi_{k+1}) - 2 S_44 e_N,4
 // p moves the modified foot by (p - offset_start) sigma_k and the other foot's following step
 // by the same times its own blend (the planner re-anchors it at the moved foot).
 // CG works on the stacked vector [u; p] with the inner product <a, b> = sum_k h a_k b_k + w a_p b_p
@@ -57,6 +59,11 @@ struct Horizon {
   double offset_start = 0.0;          // the modified foot's offset included in `motion` [m]
   int touchdown_step = -1;            // grid index of the modified foot's touchdown, -1: none
   State initial = State::Zero();      // x_0
+  // r_k of the cost's error (k = 0 .. N), used when use_reference: the model's prediction of
+  // the undisturbed gait (PredictiveStabilizer's nominal gait), so that only the deviation
+  // from it is an error. Otherwise r = 0 (the paper's cost).
+  std::vector<State> reference;
+  bool use_reference = false;
   double parameter_min = -0.2;        // P [m]
   double parameter_max = 0.2;
   // U of this horizon: |u| <= min(u_max, SolverConfig::u_max); negative: the config's [m/s^2].

@@ -39,6 +39,7 @@
 #include "lola/config/config.hpp"
 #include "lola/mpc_stabilizer/horizon_builder.hpp"
 #include "lola/mpc_stabilizer/mpc_solver.hpp"
+#include "lola/mpc_stabilizer/nominal_gait.hpp"
 #include "lola/pattern/walking_pattern.hpp"
 
 namespace lola::mpc_stabilizer {
@@ -102,6 +103,8 @@ struct PredictiveStabilizerConfig {
   // two free cores).
   bool parallel_directions = true;
   UGateConfig u_gate;  // when u may act (walking: opened by a push)
+  // The cost's reference: the model's prediction of the undisturbed gait (nominal_gait.hpp).
+  NominalGaitConfig nominal_gait;
   ModelParameters sagittal;
   ModelParameters lateral;
   CostWeights weights;
@@ -130,6 +133,7 @@ struct PredictiveStabilizerConfig {
     v.field("follow_step", follow_step, "the step after the modified one moves with it");
     v.field("parallel_directions", parallel_directions, "the lateral direction on a second thread");
     v.section("u_gate", u_gate, "when the measured lean gates u");
+    v.section("nominal_gait", nominal_gait, "the cost's reference: the undisturbed gait");
     v.section("sagittal", sagittal, "prediction model, x direction");
     v.section("lateral", lateral, "prediction model, y direction");
     v.section("weights", weights, "cost (2)");
@@ -220,6 +224,10 @@ class PredictiveStabilizer {
     double elapsed = 0.0;        // since the previous solve's apply_tick [s]
     bool walking = false;        // the plan walks (plan_walks)
   };
+  // With nominal_gait on for d: learns this solve's initial state, and sets the horizon's
+  // reference to the nominal gait's prediction if its phase is known (com_error: that
+  // prediction's CoM error at grid point k1, for (21)); otherwise no reference.
+  void set_nominal_reference(Direction d, int k1, Eigen::Vector2d& com_error);
   // True if `step` and its foot's next step in `plan` are more than stride_m apart.
   static bool plan_walks(const pattern::WalkingPattern& plan, const pattern::Footstep* step,
                          double stride_m);
@@ -242,6 +250,10 @@ class PredictiveStabilizer {
   SolveContext context_;
   bool predict_only_ = false;
   std::array<bool, 2> equilibrium_{false, false};  // per direction, from equilibrium_torque
+  std::array<bool, 2> nominal_on_{false, false};   // per direction, from nominal_gait.directions
+  std::array<NominalGait, 2> nominal_;             // per direction
+  std::array<std::vector<double>, 2> zero_u_;      // u = 0 for the nominal prediction
+  std::array<std::vector<ModelInputs>, 2> nominal_motion_;  // the plan's motion without offsets
   UGateMode u_gate_mode_ = UGateMode::kWalking;    // from u_gate.mode
   std::unique_ptr<DirectionThread> worker_;  // parallel_directions; last: it uses the rest
 };
