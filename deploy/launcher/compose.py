@@ -346,6 +346,9 @@ def build_parser():
                      help="push duration (default 0.2 s)")
     env.add_argument("--phase", type=float, default=0.1, metavar="P",
                      help="push start after a liftoff, in step times, [0, 1) (default 0.1)")
+    env.add_argument("--push-steps", type=int, default=2, metavar="N",
+                     help="push after N liftoffs of the same foot, two steps apart (one push per run); "
+                          "a force is survived only if it is at each of them (default 2)")
     env.add_argument("--gait", choices=sorted(envelope.GAITS), default="step_in_place",
                      help="step_in_place or walk (config/scenarios/walk_forward.yaml's 0.3 m/s)")
     env.add_argument("--tolerance-Ns", type=float, default=1.0, metavar="J",

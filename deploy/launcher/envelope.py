@@ -129,7 +129,9 @@ def _run(ctx, name, mode, push):
     os.makedirs(out)
     scenario_file = os.path.join(out, "envelope_scenario.yaml")
     with open(scenario_file, "w", encoding="utf-8") as stream:
-        yaml.safe_dump(_scenario_document(ctx["base"], ctx["args"], mode, ctx["duration_s"], push), stream,
+        # a run ends after_push_s after its push's end (the baseline: after the last push step's)
+        duration_s = (push["start_s"] + push["duration_s"] + ctx["args"].after_push_s) if push else ctx["duration_s"]
+        yaml.safe_dump(_scenario_document(ctx["base"], ctx["args"], mode, duration_s, push), stream,
                        sort_keys=False, default_flow_style=None)
     started = time.monotonic()
     if ctx["args"].backend == "closed_loop":
@@ -254,6 +256,8 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--recovered-deg: must be > 0")
     if args.check_below < 0:
         raise EnvelopeError("--check-below: must be >= 0")
+    if not 1 <= args.push_steps <= 10:
+        raise EnvelopeError("--push-steps: must be in 1..10")
     for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
         path = getattr(args, name, None)
         if not path:
@@ -269,8 +273,10 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     first, liftoff = predicted_liftoff_tick(plan, gait.step_time_s)
     step_ticks = round(gait.step_time_s / TICK_S)
     push_start_tick = liftoff + round(args.phase * step_ticks)
+    # --push-steps: the same push after the liftoffs of the same foot that follow, two steps apart
+    last_push_tick = push_start_tick + 2 * step_ticks * (args.push_steps - 1)
     ctx = {"args": args, "root": root, "bin_dir": bin_dir, "out": out, "domain": domain, "base": base,
-           "duration_s": push_start_tick * TICK_S + args.duration_s + args.after_push_s,
+           "duration_s": last_push_tick * TICK_S + args.duration_s + args.after_push_s,
            "env": dict(os.environ, LOLA_COMPOSE_NO_BUILD="1", LOLA_BIN_DIR=bin_dir)}
     print(f"[envelope] {args.gait}, backend {args.backend}, stabilizer {','.join(modes)}, directions "
           f"{','.join(f'{d:g}' for d in directions)} deg; results in {scenario._display(out)}", flush=True)
@@ -297,13 +303,15 @@ def run(args, *, root, bin_dir, runs_dir, domain):
             timing_note = "from the baseline's planned contacts (record.csv); the configs predicted otherwise"
     swing_side = nearest[1]
     push_start_s = push_start_tick * TICK_S
+    push_starts_s = [round(push_start_s + 2 * k * step_ticks * TICK_S, 3) for k in range(args.push_steps)]
     push = lipm_bound.Push(phase=args.phase, duration_s=args.duration_s, swing_side=swing_side)
     timing = {"method": timing_note, "first_liftoff_tick": first, "liftoff_tick": liftoff,
               "step_time_s": gait.step_time_s, "swing_side": swing_side, "push_start_s": push_start_s,
+              "push_starts_s": push_starts_s,
               "run_duration_s": ctx["duration_s"],
               "baseline": {"max_abs_inclination_deg": baseline["metrics"].get("max_abs_inclination_deg"),
                            "stabilizer": baseline["stabilizer"]}}
-    print(f"[envelope] push {args.duration_s:g} s at t = {push_start_s:.3f} s ({args.phase:g} step after the "
+    print(f"[envelope] push {args.duration_s:g} s at t = {', '.join(f'{t:.3f}' for t in push_starts_s)} s ({args.phase:g} step after the "
           f"liftoff of the {swing_side} foot at tick {liftoff}); runs of {ctx['duration_s']:.2f} s; baseline "
           f"{baseline['wall_s']:.1f} s wall, stabilizer: {baseline['stabilizer']}", flush=True)
 
@@ -311,7 +319,7 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     results = []
     for mode in modes:
         for d in directions:
-            entry = _bisect(ctx, mode, d, bounds[d], push_start_s)
+            entry = _bisect(ctx, mode, d, bounds[d], push_starts_s)
             results.append(entry)
             print(f"[envelope] {mode:9s} {d:6g} deg: {entry['max_impulse_Ns']:.1f} N s "
                   f"({entry['fraction_of_bound']:.2f} of the LIPM bound {bounds[d]:.1f} N s), "
@@ -319,7 +327,8 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     document = {
         "gait": args.gait, "backend": args.backend, "stabilizer_modes": modes, "directions_deg": directions,
         "push": {"duration_s": args.duration_s, "phase": args.phase, "link": "torso",
-                 "start_s": push_start_s, "horizontal": True},
+                 "start_s": push_start_s, "starts_s": push_starts_s, "steps": args.push_steps,
+                 "horizontal": True},
         "tolerance_Ns": args.tolerance_Ns, "recovered_deg": args.recovered_deg,
         "check_below": args.check_below, "timing": timing,
         "lipm": dict(lipm_bound.describe(robot, gait, push),
@@ -340,28 +349,35 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     return 0
 
 
-def _bisect(ctx, mode, direction, bound, push_start_s):
+def _bisect(ctx, mode, direction, bound, push_starts_s):
+    """The largest force survived at every push start of push_starts_s (one push per run)."""
     args = ctx["args"]
     c, s = math.cos(math.radians(direction)), math.sin(math.radians(direction))
     runs = []
+    outcome = {}  # force -> survived at every push step
 
     def attempt(force):
-        name = f"{mode}_{direction:g}deg_{force:.1f}N"
-        push = {"start_s": round(push_start_s, 3), "duration_s": args.duration_s,
-                "force_N": [round(force * c, 6), round(force * s, 6), 0.0], "link": "torso",
-                "offset_m": [0.0, 0.0, 0.0]}
-        r = _run(ctx, name, mode, push)
-        m = r["metrics"]
-        fell = bool(m.get("fell"))
-        final = None if fell else final_inclination_deg(r["dir"], args.backend)
-        survived = not fell and final is not None and final < args.recovered_deg
-        runs.append({"force_N": force, "impulse_Ns": force * args.duration_s, "fell": fell,
-                     "final_inclination_deg": final, "survived": survived,
-                     "fall_time_s": m.get("fall_time_s"),
-                     "max_abs_inclination_deg": m.get("max_abs_inclination_deg"),
-                     "stabilizer": r["stabilizer"], "dir": os.path.relpath(r["dir"], ctx["out"]),
-                     "wall_s": round(r["wall_s"], 2)})
-        return survived
+        for k, start_s in enumerate(push_starts_s):
+            name = f"{mode}_{direction:g}deg_{force:.1f}N" + (f"_step{k + 1}" if len(push_starts_s) > 1 else "")
+            push = {"start_s": round(start_s, 3), "duration_s": args.duration_s,
+                    "force_N": [round(force * c, 6), round(force * s, 6), 0.0], "link": "torso",
+                    "offset_m": [0.0, 0.0, 0.0]}
+            r = _run(ctx, name, mode, push)
+            m = r["metrics"]
+            fell = bool(m.get("fell"))
+            final = None if fell else final_inclination_deg(r["dir"], args.backend)
+            survived = not fell and final is not None and final < args.recovered_deg
+            runs.append({"force_N": force, "impulse_Ns": force * args.duration_s, "push_start_s": push["start_s"],
+                         "fell": fell, "final_inclination_deg": final, "survived": survived,
+                         "fall_time_s": m.get("fall_time_s"),
+                         "max_abs_inclination_deg": m.get("max_abs_inclination_deg"),
+                         "stabilizer": r["stabilizer"], "dir": os.path.relpath(r["dir"], ctx["out"]),
+                         "wall_s": round(r["wall_s"], 2)})
+            if not survived:  # the later push steps need not be tried
+                outcome[force] = False
+                return False
+        outcome[force] = True
+        return True
 
     survived, fell = 0.0, None   # the baseline (0 N) survived
     force = args.start_force_N or max(0.5 * bound / args.duration_s, 2.0 * args.tolerance_Ns / args.duration_s)
@@ -391,7 +407,7 @@ def _bisect(ctx, mode, direction, bound, push_start_s):
         failure = None
         for k in range(1, args.check_below + 1):
             force = survived * (0.5 + 0.5 * k / (args.check_below + 1))
-            if any(abs(force - r["force_N"]) < 1e-6 for r in runs):
+            if any(abs(force - f) < 1e-6 for f in outcome):
                 continue
             if not attempt(force):
                 failure = force
@@ -399,11 +415,11 @@ def _bisect(ctx, mode, direction, bound, push_start_s):
         if failure is None:
             break
         fell = failure
-        survived = max((r["force_N"] for r in runs if r["survived"] and r["force_N"] < failure), default=0.0)
+        survived = max((f for f, ok in outcome.items() if ok and f < failure), default=0.0)
         survived, fell = narrow(survived, fell)
-    fell = min((r["force_N"] for r in runs if not r["survived"]), default=None)
+    fell = min((f for f, ok in outcome.items() if not ok), default=None)
     impulse = survived * args.duration_s
-    monotone = all((r["force_N"] <= survived) == r["survived"] for r in runs)
+    monotone = all((f <= survived) == ok for f, ok in outcome.items())
     kinds = sorted({r["stabilizer"] for r in runs})
     return {"stabilizer_mode": mode, "direction_deg": direction, "max_impulse_Ns": impulse,
             "max_force_N": survived, "lowest_fall_force_N": fell,  # the lowest failure: a fall or not upright
@@ -425,8 +441,10 @@ def table(document):
     lipm = document["lipm"]
     push = document["push"]
     lines.append("")
+    starts = push.get("starts_s", [push["start_s"]])
     lines.append(f"push: {push['duration_s']:g} s at the torso, horizontal, {push['phase']:g} step after a liftoff "
-                 f"of the {lipm['swing_side']} foot, t = {push['start_s']:.3f} s; tolerance "
+                 f"of the {lipm['swing_side']} foot, t = {', '.join(f'{t:.3f}' for t in starts)} s"
+                 + (" (survived: at each of them)" if len(starts) > 1 else "") + "; tolerance "
                  f"{document['tolerance_Ns']:g} N s; survived: no fall and |inclination| < "
                  f"{document['recovered_deg']:g} deg over the last {RECOVERED_WINDOW_S:g} s; "
                  f"(!) = a failure below or a survival above the limit")

@@ -14,10 +14,10 @@ add_test(NAME envelope.Plots COMMAND ${LOLA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/
 set_tests_properties(envelope.Plots PROPERTIES LABELS unit TIMEOUT 180)
 
 # The quick envelope (two directions, stabilizer off, 10 N s): on the sim graph through compose
-# run (about 7 runs of 7.5 s simulated, ~80 s; domain 100, RUN_SERIAL: a six-process 1 kHz
-# graph), and with lola_closed_loop (a few seconds).
+# run (one push step: about 7 runs of 7.5 s simulated, ~80 s; domain 100, RUN_SERIAL: a
+# six-process 1 kHz graph), and with lola_closed_loop (the default two push steps, a few seconds).
 add_test(NAME envelope.QuickGraph
-         COMMAND ${LOLA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/envelope_test.py --backend graph --domain 100)
+         COMMAND ${LOLA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/envelope_test.py --backend graph --push-steps 1 --domain 100)
 set_tests_properties(envelope.QuickGraph PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE
                      ENVIRONMENT "${envelope_env}")
 add_test(NAME envelope.QuickClosedLoop

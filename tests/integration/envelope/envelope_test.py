@@ -2,10 +2,10 @@
 """The quick form of `deploy/compose envelope`: two directions, stabilizer off, a coarse
 tolerance. Checks envelope.json's structure, the bisection's monotonicity (a force above the
 reported limit fell, the limit itself (or the baseline's 0 N) did not, every run at or below
-the limit survived), the tolerance, the LIPM bound (positive, finite) and that the output
-says which stabilizer ran.
+the limit survived, at each push step), the tolerance, the LIPM bound (positive, finite) and
+that the output says which stabilizer ran.
 
-usage: envelope_test.py --backend graph|closed_loop [--domain N] [--keep DIR]
+usage: envelope_test.py --backend graph|closed_loop [--push-steps N] [--domain N] [--keep DIR]
 """
 import argparse
 import json
@@ -40,13 +40,15 @@ def finite(value):
 def main(argv):
     parser = argparse.ArgumentParser()
     parser.add_argument("--backend", required=True, choices=("graph", "closed_loop"))
+    parser.add_argument("--push-steps", type=int, default=2)
     parser.add_argument("--domain", type=int)
     parser.add_argument("--keep", help="write the envelope here and keep it")
     args = parser.parse_args(argv)
     out = args.keep or tempfile.mkdtemp(prefix="lola-envelope-")
     command = [os.path.join(ROOT, "deploy", "compose"), "envelope", "--directions-deg",
                ",".join(f"{d:g}" for d in DIRECTIONS), "--stabilizer", "off", "--duration-s", str(DURATION_S),
-               "--tolerance-Ns", str(TOLERANCE_NS), "--check-below", "1", "--backend", args.backend, "--out", out]
+               "--tolerance-Ns", str(TOLERANCE_NS), "--check-below", "1", "--backend", args.backend, "--push-steps", str(args.push_steps),
+               "--out", out]
     if args.domain is not None:
         command += ["--domain", str(args.domain)]
     env = dict(os.environ, LOLA_COMPOSE_NO_BUILD="1")
@@ -68,7 +70,11 @@ def main(argv):
     t = d["timing"]
     check(t["swing_side"] in ("left", "right"), f"swing side {t['swing_side']}")
     check(t["push_start_s"] >= 3.0 and finite(t["run_duration_s"]), f"timing {t}")
-    check(t["run_duration_s"] <= t["push_start_s"] + DURATION_S + 3.5, "runs longer than push + 3 s")
+    starts = t["push_starts_s"]
+    check(len(starts) == args.push_steps and starts[0] == t["push_start_s"], f"push starts {starts}")
+    check(all(abs(b - a - 2 * t["step_time_s"]) < 1e-9 for a, b in zip(starts, starts[1:])), "two steps apart")
+    check(d["push"]["starts_s"] == starts and d["push"]["steps"] == args.push_steps, "push steps")
+    check(t["run_duration_s"] <= starts[-1] + DURATION_S + 3.5, "runs longer than the last push + 3 s")
     check(os.path.exists(os.path.join(out, "envelope.png")), "no envelope.png")
     check(len(d["results"]) == len(DIRECTIONS), f"{len(d['results'])} results")
     for r in d["results"]:
@@ -104,6 +110,10 @@ def main(argv):
         above = [run for run in runs if run["force_N"] > limit]
         check(any(not run["survived"] for run in above), f"{name}: every run above {limit} N survived")
         check(all(run["survived"] for run in runs if run["force_N"] <= limit), f"{name}: a failure at or below the limit")
+        check(all(run["push_start_s"] in [round(x, 3) for x in starts] for run in runs), f"{name}: push start")
+        for force in {run["force_N"] for run in runs if run["force_N"] <= limit}:
+            check(sorted(run["push_start_s"] for run in runs if run["force_N"] == force) == [round(x, 3) for x in starts],
+                  f"{name}: {force} N survived without a run at each push step")
         if limit > 0:
             check(any(run["force_N"] == limit and run["survived"] for run in runs), f"{name}: the limit was not run")
         else:
