@@ -36,6 +36,57 @@ std::vector<int> branches(const MpcSolver& solver, const Horizon& h, const std::
   return out;
 }
 
+// The adjoint gradient at (u, param) against central differences of the cost, for every
+// `stride`-th u_k and for Delta L, where the active contact set is the same at +-eps.
+struct FdCheck {
+  int checked = 0, skipped = 0;
+  int switches = 0;  // contact or saturation switches along the horizon
+};
+FdCheck check_gradient(MpcSolver& solver, const Horizon& h, const std::vector<double>& u,
+                       double param, int stride) {
+  FdCheck out;
+  std::vector<double> g(static_cast<std::size_t>(h.steps));
+  double g_p = 0.0;
+  solver.gradient(h, u.data(), param, g.data(), g_p);
+  const std::vector<int> base = branches(solver, h, u, param);
+  for (std::size_t k = 1; k < base.size(); ++k)
+    out.switches += base[k] != base[k - 1];
+  double g_max = 0.0;
+  for (double v : g)
+    g_max = std::max(g_max, std::abs(v));
+  const double eps = 1e-6;
+  for (int k = 0; k < h.steps; k += stride) {
+    std::vector<double> up = u, um = u;
+    up[static_cast<std::size_t>(k)] += eps;
+    um[static_cast<std::size_t>(k)] -= eps;
+    const double jp = solver.cost(h, up.data(), param);
+    const bool same_p = branches(solver, h, up, param) == base;
+    const double jm = solver.cost(h, um.data(), param);
+    const bool same_m = branches(solver, h, um, param) == base;
+    if (!same_p || !same_m) {
+      ++out.skipped;
+      continue;
+    }
+    const double fd = (jp - jm) / (2.0 * eps);
+    EXPECT_LT(std::abs(fd - g[static_cast<std::size_t>(k)]) / std::max(g_max, 1e-12), 1e-6)
+        << "u_" << k << ": adjoint " << g[static_cast<std::size_t>(k)] << " fd " << fd;
+    ++out.checked;
+  }
+  const double jp = solver.cost(h, u.data(), param + eps);
+  const bool same_p = branches(solver, h, u, param + eps) == base;
+  const double jm = solver.cost(h, u.data(), param - eps);
+  const bool same_m = branches(solver, h, u, param - eps) == base;
+  if (same_p && same_m) {
+    const double fd = (jp - jm) / (2.0 * eps);
+    EXPECT_LT(std::abs(fd - g_p) / std::max(std::abs(fd), 1e-9), 1e-6)
+        << "Delta L: adjoint " << g_p << " fd " << fd;
+    ++out.checked;
+  } else {
+    ++out.skipped;
+  }
+  return out;
+}
+
 TEST(MpcSolver, AdjointGradientMatchesCentralDifferencesAcrossContactSwitches) {
   const ModelParameters p = test::test_model();
   MpcSolver solver(p, CostWeights{}, SolverConfig{}, 512);
@@ -50,43 +101,10 @@ TEST(MpcSolver, AdjointGradientMatchesCentralDifferencesAcrossContactSwitches) {
     const Horizon h = gait.make(0.05 * trial, kSteps, pushed_state(p, 0.02 * uni(rng), 0.2 * uni(rng)));
     std::vector<double> u(kSteps);
     for (double& v : u) v = uni(rng);
-    const double param = 0.05 * uni(rng);
-    std::vector<double> g(kSteps);
-    double g_p = 0.0;
-    solver.gradient(h, u.data(), param, g.data(), g_p);
-    const std::vector<int> base = branches(solver, h, u, param);
-    int switches = 0;
-    for (std::size_t k = 1; k < base.size(); ++k) switches += base[k] != base[k - 1];
-    EXPECT_GT(switches, 0) << "the horizon should switch contacts";
-    double g_max = 0.0;
-    for (double v : g) g_max = std::max(g_max, std::abs(v));
-    const double eps = 1e-6;
-    for (int k = 0; k < kSteps; k += 3) {
-      std::vector<double> up = u, um = u;
-      up[static_cast<std::size_t>(k)] += eps;
-      um[static_cast<std::size_t>(k)] -= eps;
-      const double jp = solver.cost(h, up.data(), param);
-      const bool same_p = branches(solver, h, up, param) == base;
-      const double jm = solver.cost(h, um.data(), param);
-      const bool same_m = branches(solver, h, um, param) == base;
-      if (!same_p || !same_m) {
-        ++skipped;
-        continue;
-      }
-      const double fd = (jp - jm) / (2.0 * eps);
-      EXPECT_LT(std::abs(fd - g[static_cast<std::size_t>(k)]) / std::max(g_max, 1e-12), 1e-6)
-          << "u_" << k << ": adjoint " << g[static_cast<std::size_t>(k)] << " fd " << fd;
-      ++checked;
-    }
-    const double jp = solver.cost(h, u.data(), param + eps);
-    const bool same_p = branches(solver, h, u, param + eps) == base;
-    const double jm = solver.cost(h, u.data(), param - eps);
-    const bool same_m = branches(solver, h, u, param - eps) == base;
-    if (same_p && same_m) {
-      const double fd = (jp - jm) / (2.0 * eps);
-      EXPECT_LT(std::abs(fd - g_p) / std::max(std::abs(fd), 1e-9), 1e-6) << "Delta L: adjoint " << g_p << " fd " << fd;
-      ++checked;
-    }
+    const FdCheck c = check_gradient(solver, h, u, 0.05 * uni(rng), 3);
+    EXPECT_GT(c.switches, 0) << "the horizon should switch contacts";
+    checked += c.checked;
+    skipped += c.skipped;
   }
   EXPECT_GT(checked, 4 * 80);
   EXPECT_LT(skipped, checked / 10);
@@ -110,33 +128,9 @@ TEST(MpcSolver, WithAReferenceTheGradientStillMatchesCentralDifferences) {
     r << 0.0, 0.02 * uni(rng), 0.0, 0.1 * uni(rng), 0.0, 0.0;
   h.use_reference = true;
   EXPECT_NE(solver.cost(h, u.data(), param), j_plain);
-  std::vector<double> g(kSteps);
-  double g_p = 0.0;
-  solver.gradient(h, u.data(), param, g.data(), g_p);
-  const std::vector<int> base = branches(solver, h, u, param);
-  double g_max = 0.0;
-  for (double v : g)
-    g_max = std::max(g_max, std::abs(v));
-  const double eps = 1e-6;
-  int checked = 0;
-  for (int k = 0; k < kSteps; k += 7) {
-    std::vector<double> up = u, um = u;
-    up[static_cast<std::size_t>(k)] += eps;
-    um[static_cast<std::size_t>(k)] -= eps;
-    const double jp = solver.cost(h, up.data(), param);
-    const bool same_p = branches(solver, h, up, param) == base;
-    const double jm = solver.cost(h, um.data(), param);
-    if (!same_p || branches(solver, h, um, param) != base) continue;
-    EXPECT_LT(std::abs((jp - jm) / (2.0 * eps) - g[static_cast<std::size_t>(k)]) / g_max, 1e-6)
-        << "u_" << k;
-    ++checked;
-  }
-  const double jp = solver.cost(h, u.data(), param + eps);
-  const double jm = solver.cost(h, u.data(), param - eps);
-  const double fd = (jp - jm) / (2.0 * eps);
-  EXPECT_LT(std::abs(fd - g_p) / std::max(std::abs(fd), 1e-9), 1e-6)
-      << "Delta L: adjoint " << g_p << " fd " << fd;
-  EXPECT_GT(checked, 30);
+  const FdCheck c = check_gradient(solver, h, u, param, 7);
+  EXPECT_GT(c.checked, 30);
+  EXPECT_LT(c.skipped, c.checked / 10);
 
   // The reference is the trajectory of u = 0, p = 0 itself: that costs nothing.
   std::vector<double> zero(kSteps, 0.0);
