@@ -201,9 +201,8 @@ void PredictiveStabilizer::set_nominal_reference(Direction d, int k1, Eigen::Vec
   const State x = H.initial;
   table.learn(side, to_touchdown, x.head<4>());
   if (!known) return;
-  // The undisturbed gait's prediction: from the nominal state, the plan unmodified (no CoM
-  // modification, no u, the foot landing where it is going now).
-  // Predicted on the plan's motion without the executed offsets (swapped in, no copy).
+  // The undisturbed gait's prediction: from the nominal state on the plan's motion without the
+  // executed offsets (swapped in, no copy), no CoM modification, no u, no step moved.
   MpcSolver& solver = solvers_[du];
   const double offset_start = H.offset_start;
   H.motion.swap(nominal_motion_[du]);
