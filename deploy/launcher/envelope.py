@@ -404,6 +404,8 @@ def _bisect(ctx, mode, direction, bound, push_starts_s):
     # mpc at 90 deg survived 90-95 N but not 75-85 N), so pushes below the limit are tried too,
     # at 0.6, 0.7, ... of it; a failure there becomes the new upper end.
     for _ in range(CHECK_ROUNDS):
+        if survived <= 0.0:  # nothing but the baseline's 0 N survived: nothing below to check
+            break
         failure = None
         for k in range(1, args.check_below + 1):
             force = survived * (0.5 + 0.5 * k / (args.check_below + 1))

@@ -75,6 +75,11 @@ class Bisection(unittest.TestCase):
         plain, _ = search(outcome, check_below=0, bound=18.5)
         self.assertGreater(plain["max_force_N"], 89.0)
 
+    def test_a_robot_that_survives_no_push_is_not_pushed_with_0_N(self):
+        r, tried = search(lambda f: (f > 0.5, 1.0))
+        self.assertEqual(r["max_force_N"], 0.0)
+        self.assertTrue(all(f > 0.0 for f, _ in tried), tried)
+
     def test_with_several_push_steps_the_weakest_one_sets_the_limit(self):
         # Survives up to 70 N pushed at the first step, only up to 60 N at the second.
         r, tried = search(lambda f, start: (f > (70.0 if start < 5.0 else 60.0), 1.0), starts=(4.331, 5.931))
