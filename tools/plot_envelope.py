@@ -56,7 +56,9 @@ def main(argv):
     ax.set_theta_direction(1)
     ax.set_title(f"largest push survived [N s], {d['gait']}, backend {d['backend']}\n"
                  f"{d['push']['duration_s']:g} s at the torso, {d['push']['phase']:g} step after a liftoff "
-                 f"of the {d['lipm']['swing_side']} foot", fontsize=10)
+                 f"of the {d['lipm']['swing_side']} foot"
+                 + (f", survived at {d['push']['steps']} push steps" if d["push"].get("steps", 1) > 1 else ""),
+                 fontsize=10)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=110)

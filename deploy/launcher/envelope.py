@@ -26,6 +26,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -422,11 +423,26 @@ def _bisect(ctx, mode, direction, bound, push_starts_s):
     fell = min((f for f, ok in outcome.items() if not ok), default=None)
     impulse = survived * args.duration_s
     monotone = all((f <= survived) == ok for f, ok in outcome.items())
-    kinds = sorted({r["stabilizer"] for r in runs})
     return {"stabilizer_mode": mode, "direction_deg": direction, "max_impulse_Ns": impulse,
             "max_force_N": survived, "lowest_fall_force_N": fell,  # the lowest failure: a fall or not upright
             "lipm_bound_Ns": bound, "fraction_of_bound": impulse / bound if bound > 0 else None,
-            "monotone": monotone, "stabilizer_ran": "; ".join(kinds), "runs": runs}
+            "monotone": monotone, "stabilizer_ran": summarize_ran(r["stabilizer"] for r in runs), "runs": runs}
+
+
+def summarize_ran(kinds):
+    """What the stabilizer did over a direction's runs, one entry per mode: 'mpc (376 outputs)'
+    for one count, 'mpc (301-456 outputs)' for runs of different lengths; other texts as they are."""
+    counts, others = {}, set()
+    for kind in kinds:
+        for part in kind.split(", "):
+            m = re.fullmatch(r"(\w+) \((\d+) outputs\)", part)
+            if m:
+                counts.setdefault(m.group(1), []).append(int(m.group(2)))
+            else:
+                others.add(part)
+    parts = [f"{mode} ({min(n)} outputs)" if min(n) == max(n) else f"{mode} ({min(n)}-{max(n)} outputs)"
+             for mode, n in sorted(counts.items())]
+    return "; ".join(parts + sorted(others))
 
 
 def table(document):

@@ -95,6 +95,14 @@ class Bisection(unittest.TestCase):
         first, _ = search(lambda f: (f > 70.0, 1.0))
         self.assertGreater(first["max_force_N"], 69.0 - 1.0 / DURATION_S)
 
+    def test_what_ran_is_summarized_per_mode(self):
+        self.assertEqual(envelope.summarize_ran(["mpc (376 outputs)", "mpc (301 outputs)", "mpc (456 outputs)"]),
+                         "mpc (301-456 outputs)")
+        self.assertEqual(envelope.summarize_ran(["heuristic (376 outputs)"]), "heuristic (376 outputs)")
+        self.assertEqual(envelope.summarize_ran(["no stabilizer output"]), "no stabilizer output")
+        self.assertEqual(envelope.summarize_ran(["heuristic (3 outputs), mpc (40 outputs)", "mpc (41 outputs)"]),
+                         "heuristic (3 outputs); mpc (40-41 outputs)")
+
 
 if __name__ == "__main__":
     unittest.main()
