@@ -359,16 +359,22 @@ TEST(PredictiveStabilizer, SolvingTheDirectionsInParallelGivesTheSameResult) {
 
 TEST(PredictiveStabilizer, ASolveAllocatesNothing) {
   const SteppingInPlace s;
-  PredictiveStabilizer stabilizer = s.make("mpc");
-  const uint64_t first = s.tick_in_swing(0.0);
-  stabilizer.solve(leaning(first, 0.0, 0.0), s.plan);  // the first solve may set things up
-  double sink = 0.0;
-  lola::test::AllocationCounter counter;
-  for (uint64_t tick = first + 20; tick < first + 2000; tick += 20)
-    sink +=
-        stabilizer.solve(leaning(tick, 0.2 * std::sin(tick * 1e-2), 0.1), s.plan).step_offset.x();
-  EXPECT_EQ(counter.count(), 0);
-  EXPECT_TRUE(std::isfinite(sink));
+  for (const std::string nominal : {"none", "both"}) {  // with the nominal gait's prediction too
+    SCOPED_TRACE("nominal_gait.directions " + nominal);
+    PredictiveStabilizerConfig c = s.config.algorithm;
+    c.mode = "mpc";
+    c.nominal_gait.directions = nominal;
+    PredictiveStabilizer stabilizer(c, s.masses);
+    const uint64_t first = s.tick_in_swing(0.0);
+    stabilizer.solve(leaning(first, 0.0, 0.0), s.plan);  // the first solve may set things up
+    double sink = 0.0;
+    lola::test::AllocationCounter counter;
+    for (uint64_t tick = first + 20; tick < first + 2000; tick += 20)
+      sink +=
+          stabilizer.solve(leaning(tick, 0.2 * std::sin(tick * 1e-2), 0.1), s.plan).step_offset.x();
+    EXPECT_EQ(counter.count(), 0);
+    EXPECT_TRUE(std::isfinite(sink));
+  }
 }
 
 }  // namespace
