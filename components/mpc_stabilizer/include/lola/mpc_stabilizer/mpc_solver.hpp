@@ -12,8 +12,8 @@
 // The gradient is the exact derivative of this discrete J (the discrete adjoint of the Euler
 // scheme; within a step the model's active contacts and saturation branch are those of x_k):
 //   psi_N = 2 S e_N,  psi_k = 2 h Q e_k + (I + h f_x,k)^T psi_{k+1}
-//   dJ/du_k = 2 h R u_k + h f_u,k^T psi_{k+1},   dJ/dp = sum_k (-2 h Q_44 e_k,4 + h f_p,k^T
-//   psi_{k+1}) - 2 S_44 e_N,4
+//   dJ/du_k = 2 h R u_k + h f_u,k^T psi_{k+1}
+//   dJ/dp = sum_k (-2 h Q_44 e_k,4 + h f_p,k^T psi_{k+1}) - 2 S_44 e_N,4
 // p moves the modified foot by (p - offset_start) sigma_k and the other foot's following step
 // by the same times its own blend (the planner re-anchors it at the moved foot).
 // CG works on the stacked vector [u; p] with the inner product <a, b> = sum_k h a_k b_k + w a_p b_p

@@ -5,11 +5,12 @@
 // Why: the robot does not follow the model's idea of an undisturbed step. Stepping in place it
 // leans ~0.8 deg towards its stance foot in every single support, and the identified lateral
 // model is unstable in single support, so from that state the model predicts a growing lean
-// for the unmodified plan. With the paper's cost (error = the state itself) every solve then
-// moves the step and the CoM without any push (README: 2.4 cm at the first step, the feet 4 cm
-// off after four steps). PredictiveStabilizer uses the table's state at the horizon start to
-// predict the undisturbed gait and takes that prediction as the cost's reference: only the
-// deviation from it is an error, and an undisturbed robot is left alone.
+// for the unmodified plan, which the paper's cost (error = the state itself) answers without
+// any push. PredictiveStabilizer uses the table's state at the horizon start to predict the
+// undisturbed gait and takes that prediction as the cost's reference: only the deviation from
+// it is an error, and a robot in a learned, undisturbed phase is left alone. A phase not
+// learned yet (the first steps) has no reference. Off by default: it did not improve the push
+// envelope (components/mpc_stabilizer/README.md, "The gait before the push").
 //
 // Phase: the modified step's side (0 left, 1 right) and its time to touchdown at the horizon
 // start, in bins of bin_s up to max_phase_s. A bin's first sample is taken as it is; later ones
