@@ -16,7 +16,8 @@
 // start, in bins of bin_s up to max_phase_s. A bin's first sample is taken as it is; later ones
 // are averaged in with learning_rate. A sample is learned only when its lean deviation from
 // the bin, |dphi + rate_time_s dphidot|, is below learn_below_rad (from 0 for a bin never
-// learned): a push is not learned as the gait.
+// learned): a push is not learned as the gait. A drift slower than that is (at learning_rate
+// per visit), and is then not seen as an error.
 // No allocation after construction.
 #pragma once
 
