@@ -22,6 +22,7 @@ no bus, no stabilizer process: much faster, for tuning). Which stabilizer actual
 from each run's output (stabilizer.csv; metrics.json) and reported, never assumed.
 """
 
+import collections
 import csv
 import json
 import math
@@ -203,13 +204,10 @@ def final_inclination_deg(run_dir, backend):
     path = os.path.join(run_dir, name)
     if not os.path.exists(path):
         return None
-    window = int(round(RECOVERED_WINDOW_S / TICK_S))
-    last = []
+    last = collections.deque(maxlen=int(round(RECOVERED_WINDOW_S / TICK_S)))
     with open(path, newline="", encoding="utf-8") as stream:
         for row in csv.DictReader(stream):
             last.append(max(abs(float(row[c])) for c in columns))
-            if len(last) > window:
-                last.pop(0)
     return math.degrees(max(last)) if last else None
 
 
