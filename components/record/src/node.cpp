@@ -327,8 +327,8 @@ class RecordNode {
   /// while truth samples arrive faster than the real-time pace (more than kCaughtUpSamples per
   /// kDrainWindow: a backlog), at most kDrainMax (below compose's 3 s between SIGINT and
   /// SIGTERM). A caught-up recorder stops after one window; with the simulator stopped, after
-  /// two empty ones (one can be a receive thread held up by the machine). What was received is
-  /// recorded in any case (the queue is worked off after the readers are gone).
+  /// two empty ones once it has the device's tick, after ten (1 s) short of it. What was
+  /// received is recorded in any case (the queue is worked off after the readers are gone).
   ///
   /// A pace is no proof of being caught up: a recorder starved on a loaded machine takes fewer
   /// than that while it is behind (it stopped 584 ticks short of a lockstep run's end). So
@@ -340,6 +340,8 @@ class RecordNode {
     constexpr int64_t kCaughtUpSamples = 150;  // 1.5x the 100 samples of 1 kHz in 100 ms
     constexpr auto kDrainMax = 2s;
     constexpr auto kReportWait = 250ms;
+    constexpr int kEmptyWindowsCaughtUp = 2;  // the simulator stopped after the device's tick
+    constexpr int kEmptyWindowsShort = 10;    // 1 s without a sample short of it: it is gone
     const auto start = std::chrono::steady_clock::now();
     const int64_t reports = health_reports_.load();
     while (health_reports_.load() == reports &&
@@ -363,7 +365,13 @@ class RecordNode {
       const auto spent = std::chrono::steady_clock::now() - start;
       empty_windows = in_window == 0 ? empty_windows + 1 : 0;
       const bool reached = truth_tick_max_.load() >= target;
-      if ((reached && in_window > 0 && in_window <= kCaughtUpSamples) || empty_windows >= 2) break;
+      // Silence short of the device's tick is a receive thread held up on a loaded machine
+      // (a 97 s wall lockstep run stopped 156 ticks short after two empty windows): the
+      // samples are still in the writer's history, so wait for them, up to kDrainMax.
+      const int empty_limit = reached ? kEmptyWindowsCaughtUp : kEmptyWindowsShort;
+      if ((reached && in_window > 0 && in_window <= kCaughtUpSamples) ||
+          empty_windows >= empty_limit)
+        break;
       if (spent >= kDrainMax) {
         log::warn("shutdown: still ", in_window, " truth samples per 100 ms after ",
                   std::chrono::duration_cast<std::chrono::milliseconds>(spent).count(),
