@@ -23,6 +23,13 @@ u_gate:                        # when u may act (README "Walking with the stabil
   lean_full_rad: 0.07          # fully open [rad] (4 deg)
   rate_time_s: 0.1             # [s]
   walking_stride_m: 0.05       # the plan walks if the modified step and its foot's next one are farther apart [m]
+engage:                        # when the mpc acts at all, per direction (README "Engaged by a push")
+  mode: on_lean                # always | on_lean: no output until the measured lean exceeds its lean_rad
+  sagittal_lean_rad: 0.02      # |phi + rate_time_s phidot| that engages the sagittal direction [rad] (1.1 deg)
+  lateral_lean_rad: 0.035      # and the lateral one [rad] (stepping in place it leans ~1 deg in single support)
+  rate_time_s: 0.1             # [s]
+  hold_s: 1.6                  # engaged this long after the lean was last above its lean_rad [s] (two steps)
+  together: true               # a lean above its bound in one direction engages both
 nominal_gait:                  # the cost's reference: the model's prediction of the undisturbed gait from its learned state at this phase of the step (nominal_gait.hpp; README "The nominal gait as the cost's reference": no gain, so off)
   directions: none             # none | sagittal | lateral | both
   bin_s: 0.02                  # phase resolution [s]

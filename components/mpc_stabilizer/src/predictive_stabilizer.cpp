@@ -162,6 +162,9 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
   else if (config.u_gate.mode == "walking") u_gate_mode_ = UGateMode::kWalking;
   else if (config.u_gate.mode == "always") u_gate_mode_ = UGateMode::kAlways;
   else throw std::invalid_argument("mpc_stabilizer: unknown u_gate.mode '" + config.u_gate.mode + "' (never | walking | always)");
+  if (config.engage.mode == "on_lean") engage_on_lean_ = true;
+  else if (config.engage.mode != "always")
+    throw std::invalid_argument("mpc_stabilizer: unknown engage.mode '" + config.engage.mode + "' (always | on_lean)");
   const std::string& eq = config.equilibrium_torque;
   equilibrium_ = {eq == "both" || eq == "sagittal", eq == "both" || eq == "lateral"};
   const std::string& ng = config.nominal_gait.directions;
@@ -184,7 +187,40 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
 
 PredictiveStabilizer::~PredictiveStabilizer() = default;
 
-void PredictiveStabilizer::reset() { previous_.valid = false; }
+void PredictiveStabilizer::reset() {
+  previous_.valid = false;
+  engaged_ = {false, false};
+}
+
+void PredictiveStabilizer::update_engagement(const StabilizerInput& in, const TFrame& frame) {
+  SolveContext& c = context_;
+  c.just_engaged = {false, false};
+  if (!engage_on_lean_ || predict_only_) {  // predict() leaves the latch alone
+    c.engaged = {true, true};
+    return;
+  }
+  const EngageConfig& g = config_.engage;
+  std::array<bool, 2> above{false, false};
+  for (Direction d : kDirections) {
+    const auto du = static_cast<std::size_t>(direction_index(d));
+    const double lean = direction_inclination(in.inclination, frame, d) +
+                        g.rate_time_s * direction_inclination(in.inclination_rate, frame, d);
+    above[du] = std::abs(lean) > (d == Direction::kSagittal ? g.sagittal_lean_rad : g.lateral_lean_rad);
+  }
+  if (g.together) above[0] = above[1] = above[0] || above[1];
+  for (std::size_t du = 0; du < 2; ++du) {
+    if (above[du]) {
+      lean_tick_[du] = in.tick;
+      c.just_engaged[du] = !engaged_[du];
+      engaged_[du] = true;
+    } else if (engaged_[du] && static_cast<double>(in.tick - std::min(in.tick, lean_tick_[du])) *
+                                       pattern::kTickPeriodS >
+                                   g.hold_s) {
+      engaged_[du] = false;
+    }
+  }
+  c.engaged = engaged_;
+}
 
 void PredictiveStabilizer::set_nominal_reference(Direction d, int k1, Eigen::Vector2d& com_error) {
   const SolveContext& c = context_;
@@ -297,6 +333,7 @@ const StabilizerResult& PredictiveStabilizer::solve(const StabilizerInput& in,
   c.walking = plan_walks(plan, step, config_.u_gate.walking_stride_m);
   c.ratio = masses_.body() / masses_.total;  // Delta x_com = ratio * Delta x_b
   c.time_constant = std::sqrt(std::max(plan.com_height_m, 0.1) / 9.81);
+  update_engagement(in, frame);
   c.elapsed = previous_.valid ? static_cast<double>(r.apply_tick - std::min(r.apply_tick, previous_.apply_tick)) * tick_s : 0.0;
   if (worker_) {  // the lateral direction on the worker thread, the sagittal one here
     worker_->start();
@@ -463,6 +500,16 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     r.step_offset[di] = step && !predict_only_ ? H.offset_start : 0.0;
     return;
   }
+  // Not engaged (engage.mode on_lean, no push yet): no output; a moved foot lands where it
+  // is going.
+  const bool just_engaged = c.just_engaged[du];
+  if (mode_ == StabilizerMode::kMpc && !c.engaged[du]) {
+    std::fill(u.begin(), u.end(), 0.0);
+    r.stats[du] = SolveStats{};
+    r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), H.offset_start);
+    r.step_offset[di] = step ? H.offset_start : 0.0;
+    return;
+  }
   // This solve's bound of u (the gate), then the warm start (20) within it: the previous u
   // shifted by the elapsed time, the tail 0.
   H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(phi, phid) : -1.0;
@@ -477,7 +524,7 @@ void PredictiveStabilizer::solve_direction(Direction d) {
 
   // Delta L^0 from the heuristic (21) on the prediction with the warm start.
   const bool frozen = H.parameter_min == H.parameter_max;
-  if (step && !frozen && (mode_ == StabilizerMode::kHeuristic || !same_step)) {
+  if (step && !frozen && (mode_ == StabilizerMode::kHeuristic || !same_step || just_engaged)) {
     solver.cost(H, u.data(), H.offset_start);
     const State& xt = solver.trajectory()[static_cast<std::size_t>(k1)];
     // With a nominal gait, the deviation of the CoM error from the undisturbed gait's.

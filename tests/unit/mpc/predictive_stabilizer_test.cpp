@@ -170,6 +170,7 @@ TEST(PredictiveStabilizer, WithANominalGaitTheLearnedLeanIsLeftAlone) {
   const SteppingInPlace s;
   PredictiveStabilizerConfig c = s.config.algorithm;
   c.mode = "mpc";
+  c.engage.mode = "always";  // the small lean must be answered without the nominal gait
   c.nominal_gait.directions = "both";
   PredictiveStabilizer stabilizer(c, s.masses);
   const uint64_t tick = s.tick_in_swing(0.1);
@@ -270,6 +271,7 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
   };
   PredictiveStabilizerConfig c = s.config.algorithm;
   c.mode = "mpc";
+  c.engage.mode = "always";  // the u gate alone
   c.u_gate.mode = "walking";
   {
     PredictiveStabilizer gated(c, s.masses);
@@ -299,6 +301,52 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
   PredictiveStabilizer ungated(c, s.masses);
   EXPECT_TRUE(any_u(ungated.solve(leaning(tick, 0.0, 0.0), s.plan)))
       << "ungated, the walking plan alone moves u (what the gate is for)";
+}
+
+// engage.mode on_lean: no output until a lean above its bound, then the full mpc (a step in
+// the air starts from (21)'s Delta L^0) until hold_s after the lean was last above it; with
+// `together` a lean in one direction engages both.
+TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.engage.mode = "on_lean";
+  c.engage.hold_s = 1.6;
+  auto silent = [](const StabilizerResult& r, int d) {
+    const auto du = static_cast<std::size_t>(d);
+    return r.step_offset[d] == 0.0 && r.stats[du].iterations == 0 &&
+           std::all_of(r.u[du].begin(), r.u[du].end(), [](double v) { return v == 0.0; });
+  };
+  const uint64_t tick = s.tick_in_swing(0.1);
+  // A forward lean rate with lean = 0.1 s x rate above sagittal_lean_rad, none laterally.
+  const double rate = 1.5 * c.engage.sagittal_lean_rad / c.engage.rate_time_s;
+  for (const bool together : {false, true}) {
+    SCOPED_TRACE(together ? "together" : "per direction");
+    c.engage.together = together;
+    PredictiveStabilizer stabilizer(c, s.masses);
+    const StabilizerResult calm = stabilizer.solve(leaning(tick, 0.0, 0.0), s.plan);
+    ASSERT_TRUE(calm.has_step);
+    EXPECT_TRUE(silent(calm, 0) && silent(calm, 1)) << "no lean yet: nothing is modified";
+    const StabilizerResult pushed = stabilizer.solve(leaning(tick + 20, rate, 0.0), s.plan);
+    EXPECT_EQ(pushed.step_index, calm.step_index) << "the same step, engaged in its swing";
+    EXPECT_GT(pushed.step_offset.x(), 0.005) << "the push is answered by a longer step";
+    EXPECT_GT(pushed.stats[0].iterations, 0);
+    EXPECT_EQ(silent(pushed, 1), !together) << "the lateral direction, no lean of its own";
+    // A lean below the bound: answered until hold_s after the push's lean, then not.
+    const auto hold_ticks = static_cast<uint64_t>(std::lround(c.engage.hold_s * 1000.0));
+    const double small_rate = rate / 3.0;
+    const StabilizerResult held = stabilizer.solve(leaning(tick + hold_ticks, small_rate, 0.0), s.plan);
+    EXPECT_FALSE(silent(held, 0)) << "still within hold_s";
+    const StabilizerResult after =
+        stabilizer.solve(leaning(tick + hold_ticks + 40, small_rate, 0.0), s.plan);
+    EXPECT_TRUE(silent(after, 0) && silent(after, 1)) << "hold_s after the push's lean";
+  }
+  c.engage.mode = "always";
+  PredictiveStabilizer always(c, s.masses);
+  EXPECT_FALSE(silent(always.solve(leaning(tick, 0.0, 0.0), s.plan), 1))
+      << "always on, the planned gait alone is answered (what on_lean is for)";
+  c.engage.mode = "sometimes";
+  EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
 }
 
 TEST(PredictiveStabilizer, AGateThatNeverOpensOrAnUnknownGateIsRefused) {

@@ -75,6 +75,38 @@ struct UGateConfig {
   }
 };
 
+/// When the mpc acts at all (PredictiveStabilizerConfig::engage), per direction. Always on,
+/// the solves answer the planned gait itself as a disturbance: before the first liftoff u
+/// resists the planned weight shift, the first steps are moved, and the gait the push meets
+/// has drifted 4-5 cm from the plan (components/mpc_stabilizer/README.md, "Engaged by a
+/// push"). on_lean: a direction's output (u, Delta L, Delta c, Delta z) is 0 until its
+/// measured lean |phi + rate_time_s phidot| exceeds its lean_rad, and stays on until hold_s
+/// after the lean was last above it. Disengaged, nothing is optimized and a moved foot lands where
+/// it is going; a step in the air when it engages starts from (21)'s Delta L^0, as a new step
+/// does.
+struct EngageConfig {
+  std::string mode = "always";  // always | on_lean
+  // Engages above this lean [rad]. Per direction: stepping in place the lateral lean is ~1 deg
+  // in every single support, the sagittal one 0.2 deg.
+  double sagittal_lean_rad = 0.035;
+  double lateral_lean_rad = 0.035;
+  double rate_time_s = 0.1;     // lean = |phi + rate_time_s phidot| [s]
+  double hold_s = 1.6;  // stays engaged this long after the lean was last above its lean_rad [s]
+  bool together = false;  // a lean above its bound in one direction engages both
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode, {"always", "on_lean"}, "when the mpc acts");
+    v.field("sagittal_lean_rad", sagittal_lean_rad, "engages above this sagittal lean [rad]",
+            config::Range{0.0, 1.0});
+    v.field("lateral_lean_rad", lateral_lean_rad, "engages above this lateral lean [rad]",
+            config::Range{0.0, 1.0});
+    v.field("rate_time_s", rate_time_s, "lean = |phi + this * phidot| [s]", config::Range{0.0, 2.0});
+    v.field("hold_s", hold_s, "engaged after the lean was last above its lean_rad [s]",
+            config::Range{0.0, 60.0});
+    v.field("together", together, "a lean in one direction engages both");
+  }
+};
+
 /// config/mpc_stabilizer.yaml (the algorithm's part).
 struct PredictiveStabilizerConfig {
   std::string mode = "mpc";            // off | heuristic | mpc
@@ -103,6 +135,7 @@ struct PredictiveStabilizerConfig {
   // two free cores).
   bool parallel_directions = true;
   UGateConfig u_gate;  // when u may act (walking: opened by a push)
+  EngageConfig engage;  // when the mpc acts at all (on_lean: from a push on)
   // The cost's reference: the model's prediction of the undisturbed gait (nominal_gait.hpp).
   NominalGaitConfig nominal_gait;
   ModelParameters sagittal;
@@ -133,6 +166,7 @@ struct PredictiveStabilizerConfig {
     v.field("follow_step", follow_step, "the step after the modified one moves with it");
     v.field("parallel_directions", parallel_directions, "the lateral direction on a second thread");
     v.section("u_gate", u_gate, "when the measured lean gates u");
+    v.section("engage", engage, "when the mpc acts at all");
     v.section("nominal_gait", nominal_gait, "the cost's reference: the undisturbed gait");
     v.section("sagittal", sagittal, "prediction model, x direction");
     v.section("lateral", lateral, "prediction model, y direction");
@@ -223,6 +257,8 @@ class PredictiveStabilizer {
     double time_constant = 0.3;  // sqrt(h / g) of the heuristic (21) [s]
     double elapsed = 0.0;        // since the previous solve's apply_tick [s]
     bool walking = false;        // the plan walks (plan_walks)
+    std::array<bool, 2> engaged{true, true};        // per direction (EngageConfig)
+    std::array<bool, 2> just_engaged{false, false};  // engaged with this solve
   };
   // With nominal_gait on for d: learns this solve's initial state, and sets the horizon's
   // reference to the nominal gait's prediction if its phase is known (com_error: that
@@ -233,6 +269,8 @@ class PredictiveStabilizer {
                          double stride_m);
   // This solve's bound of u (Horizon::u_max; < 0: the config's) from one direction's lean.
   double u_gate(double phi, double phid) const;
+  // Both directions' engagement (EngageConfig) for this solve into context_.
+  void update_engagement(const StabilizerInput& in, const TFrame& frame);
   class DirectionThread;
   enum class UGateMode { kNever, kWalking, kAlways };
 
@@ -255,6 +293,9 @@ class PredictiveStabilizer {
   std::array<std::vector<double>, 2> zero_u_;      // u = 0 for the nominal prediction
   std::array<std::vector<ModelInputs>, 2> nominal_motion_;  // the plan's motion without offsets
   UGateMode u_gate_mode_ = UGateMode::kWalking;    // from u_gate.mode
+  bool engage_on_lean_ = false;                    // engage.mode on_lean
+  std::array<bool, 2> engaged_{false, false};      // per direction, at the last solve
+  std::array<uint64_t, 2> lean_tick_{0, 0};        // per direction: the last tick above lean_rad
   std::unique_ptr<DirectionThread> worker_;  // parallel_directions; last: it uses the rest
 };
 
