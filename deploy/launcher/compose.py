@@ -361,6 +361,9 @@ def build_parser():
                           "0.2 s stays below this (default 10 deg)")
     env.add_argument("--backend", choices=("graph", "closed_loop"), default="graph",
                      help="graph: compose run (default); closed_loop: lola_closed_loop (fast)")
+    env.add_argument("--seed", type=int, default=None, metavar="N",
+                     help="the runs' seed (sensor noise; default: the gait scenario's). The mpc's "
+                          "figures are chaotic: compare modes over several seeds")
     env.add_argument("--horizon-s", type=float, default=0.8, metavar="S",
                      help="the scenarios' stabilizer.horizon_s (default 0.8)")
     env.add_argument("--start-force-N", type=float, default=None, metavar="F",

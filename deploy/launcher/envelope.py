@@ -114,7 +114,7 @@ def _scenario_document(base, args, mode, duration_s, push):
     doc = {"description": f"compose envelope: {args.gait}, stabilizer {mode}"
                           + (f", push {push['force_N']} N" if push else ", baseline"),
            "duration_s": round(duration_s, 3),
-           "seed": base.get("seed", 1),
+           "seed": args.seed if getattr(args, "seed", None) is not None else base.get("seed", 1),
            "gait": base["gait"],
            "terrain": {"kind": "flat"},
            "stabilizer": {"mode": mode, "horizon_s": args.horizon_s},
@@ -257,6 +257,8 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--check-below: must be >= 0")
     if not 1 <= args.push_steps <= 10:
         raise EnvelopeError("--push-steps: must be in 1..10")
+    if getattr(args, "seed", None) is not None and args.seed < 0:
+        raise EnvelopeError("--seed: must be >= 0")
     for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
         path = getattr(args, name, None)
         if not path:
@@ -277,8 +279,10 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     ctx = {"args": args, "root": root, "bin_dir": bin_dir, "out": out, "domain": domain, "base": base,
            "duration_s": last_push_tick * TICK_S + args.duration_s + args.after_push_s,
            "env": dict(os.environ, LOLA_COMPOSE_NO_BUILD="1", LOLA_BIN_DIR=bin_dir)}
+    seed = args.seed if getattr(args, "seed", None) is not None else base.get("seed", 1)
     print(f"[envelope] {args.gait}, backend {args.backend}, stabilizer {','.join(modes)}, directions "
-          f"{','.join(f'{d:g}' for d in directions)} deg; results in {scenario._display(out)}", flush=True)
+          f"{','.join(f'{d:g}' for d in directions)} deg, seed {seed}; results in {scenario._display(out)}",
+          flush=True)
 
     # the baseline: no push; the step timing checked against it
     baseline = _run(ctx, "baseline", modes[0], None)
@@ -325,6 +329,7 @@ def run(args, *, root, bin_dir, runs_dir, domain):
                   f"{len(entry['runs'])} runs; {entry['stabilizer_ran']}", flush=True)
     document = {
         "gait": args.gait, "backend": args.backend, "stabilizer_modes": modes, "directions_deg": directions,
+        "seed": seed,
         "push": {"duration_s": args.duration_s, "phase": args.phase, "link": "torso",
                  "start_s": push_start_s, "starts_s": push_starts_s, "steps": args.push_steps,
                  "horizontal": True},

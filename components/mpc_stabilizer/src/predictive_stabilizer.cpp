@@ -380,13 +380,16 @@ bool PredictiveStabilizer::plan_walks(const pattern::WalkingPattern& plan, const
   return false;
 }
 
-double PredictiveStabilizer::u_gate(double phi, double phid) const {
+double PredictiveStabilizer::u_gate(Direction d, double phi, double phid) const {
   const UGateConfig& g = config_.u_gate;
+  const double bound = d == Direction::kLateral && config_.lateral_u_max >= 0.0
+                           ? std::min(config_.lateral_u_max, config_.solver.u_max)
+                           : config_.solver.u_max;
   const bool gated = u_gate_mode_ == UGateMode::kAlways || (u_gate_mode_ == UGateMode::kWalking && context_.walking);
-  if (!gated) return -1.0;  // the config's bound
+  if (!gated) return bound;
   const double lean = std::abs(phi + g.rate_time_s * phid);
   const double x = std::clamp((lean - g.lean_begin_rad) / (g.lean_full_rad - g.lean_begin_rad), 0.0, 1.0);
-  return x * x * (3.0 - 2.0 * x) * config_.solver.u_max;
+  return x * x * (3.0 - 2.0 * x) * bound;
 }
 
 void PredictiveStabilizer::solve_direction(Direction d) {
@@ -512,7 +515,7 @@ void PredictiveStabilizer::solve_direction(Direction d) {
   }
   // This solve's bound of u (the gate), then the warm start (20) within it: the previous u
   // shifted by the elapsed time, the tail 0.
-  H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(phi, phid) : -1.0;
+  H.u_max = mode_ == StabilizerMode::kMpc ? u_gate(d, phi, phid) : -1.0;
   if (mode_ == StabilizerMode::kMpc && previous_.valid && previous_.mode == StabilizerMode::kMpc) {
     const std::vector<double>& up = previous_.u[du];
     const double bound = solver.u_bound(H);

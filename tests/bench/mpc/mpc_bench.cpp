@@ -79,6 +79,9 @@ void BM_StabilizerCycle(benchmark::State& state) {
                                                std::string(LOLA_ROBOT_DIR) + "/lola.yaml");
   NodeConfig config;
   config::load_file(std::string(LOLA_SOURCE_DIR) + "/config/mpc_stabilizer.yaml", config);
+  // Every cycle solves: engaged (on_lean, the default, skips the solve until a push) is the
+  // cycle that counts for the 20 ms budget.
+  config.algorithm.engage.mode = "always";
   planner::Planner planner(planner::PlannerConfig{}, planner::nominal_stance(robot));
   planner.start(0);
   planner::Command step_in_place;

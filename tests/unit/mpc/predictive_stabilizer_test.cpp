@@ -373,6 +373,7 @@ TEST(PredictiveStabilizer, SolvingTheDirectionsInParallelGivesTheSameResult) {
     s.plan = *plan;
     PredictiveStabilizerConfig c = s.config.algorithm;
     c.mode = mode;
+    c.engage.mode = "always";  // every solve solves, also at the small leans
     c.parallel_directions = false;
     PredictiveStabilizer serial(c, s.masses);
     c.parallel_directions = true;
@@ -411,6 +412,7 @@ TEST(PredictiveStabilizer, ASolveAllocatesNothing) {
     SCOPED_TRACE("nominal_gait.directions " + nominal);
     PredictiveStabilizerConfig c = s.config.algorithm;
     c.mode = "mpc";
+    c.engage.mode = "always";  // every solve solves: the leans below stay under engage's bounds
     c.nominal_gait.directions = nominal;
     PredictiveStabilizer stabilizer(c, s.masses);
     const uint64_t first = s.tick_in_swing(0.0);

@@ -134,6 +134,8 @@ struct PredictiveStabilizerConfig {
   // (the directions are independent: the same result either way, in about half the time on
   // two free cores).
   bool parallel_directions = true;
+  // The lateral CoM modification's bound [m/s^2]; < 0: solver.u_max as sagittally.
+  double lateral_u_max = -1.0;
   UGateConfig u_gate;  // when u may act (walking: opened by a push)
   EngageConfig engage;  // when the mpc acts at all (on_lean: from a push on)
   // The cost's reference: the model's prediction of the undisturbed gait (nominal_gait.hpp).
@@ -165,6 +167,8 @@ struct PredictiveStabilizerConfig {
              "directions whose model holds the unmodified plan upright");
     v.field("follow_step", follow_step, "the step after the modified one moves with it");
     v.field("parallel_directions", parallel_directions, "the lateral direction on a second thread");
+    v.field("lateral_u_max", lateral_u_max, "lateral bound of u [m/s^2] (< 0: solver.u_max)",
+            config::Range{-1.0, 100.0});
     v.section("u_gate", u_gate, "when the measured lean gates u");
     v.section("engage", engage, "when the mpc acts at all");
     v.section("nominal_gait", nominal_gait, "the cost's reference: the undisturbed gait");
@@ -268,7 +272,7 @@ class PredictiveStabilizer {
   static bool plan_walks(const pattern::WalkingPattern& plan, const pattern::Footstep* step,
                          double stride_m);
   // This solve's bound of u (Horizon::u_max; < 0: the config's) from one direction's lean.
-  double u_gate(double phi, double phid) const;
+  double u_gate(Direction d, double phi, double phid) const;
   // Both directions' engagement (EngageConfig) for this solve into context_.
   void update_engagement(const StabilizerInput& in, const TFrame& frame);
   class DirectionThread;
