@@ -27,7 +27,7 @@ u_gate:                        # when u may act (README "Walking with the stabil
 engage:                        # when the mpc acts at all, per direction (README "Engaged by a push")
   mode: on_lean                # always | on_lean: no output until the measured lean exceeds its lean_rad
   sagittal_lean_rad: 0.02      # |phi + rate_time_s phidot| that engages the sagittal direction [rad] (1.1 deg)
-  lateral_lean_rad: 0.035      # and the lateral one [rad] (stepping in place it leans ~1 deg in single support)
+  lateral_lean_rad: 0.045      # and the lateral one [rad] (2.6 deg; stepping in place it leans ~1 deg in single support)
   rate_time_s: 0.1             # [s]
   hold_s: 1.6                  # engaged this long after the lean was last above its lean_rad [s] (two steps)
   together: true               # a lean above its bound in one direction engages both

@@ -16,7 +16,9 @@
 //       off:        nothing (Gamma = 0, u = 0);
 //       heuristic:  Delta L = (21) from the prediction with u = 0, no u (the capture-point
 //                   style baseline);
-//       mpc:        Algorithm 1 (MpcSolver::solve) over u and Delta L.
+//       mpc:        Algorithm 1 (MpcSolver::solve) over u and Delta L; with engage on_lean
+//                   only once a measured lean engaged the direction (EngageConfig), before
+//                   that nothing (Gamma = 0, u = 0).
 //  5. Gamma: Delta L, and from the predicted state at the touchdown the swing foot rotation
 //     Delta c (against the predicted inclination) and height Delta z (the contact point meets
 //     the ground for the predicted inclination), each with a gain and a limit.
