@@ -136,8 +136,11 @@ TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {
   const SteppingInPlace s;
   const auto& a = s.config.algorithm;
   const int side = side_sign(s.first_step().side);  // +1: the left foot swings
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.engage.mode = "always";  // 0.4 rad/s x 0.1 s is below engage's lateral bound
   for (const double towards_swing_side : {0.4, -0.4}) {
-    PredictiveStabilizer stabilizer = s.make("mpc");
+    PredictiveStabilizer stabilizer(c, s.masses);
     const StabilizerResult& r =
         stabilizer.solve(leaning(s.tick_in_swing(0.1), 0.0, side * towards_swing_side), s.plan);
     SCOPED_TRACE("lean rate towards the swing side " + std::to_string(towards_swing_side));
