@@ -17,10 +17,13 @@ import sys
 import tempfile
 import time
 
+import yaml
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 DIRECTIONS = [0.0, 90.0]
 TOLERANCE_NS = 10.0
 DURATION_S = 0.2
+SEED = 2  # --seed: each run's scenario has it (the gait scenarios have 1)
 
 
 def fail(message):
@@ -48,7 +51,7 @@ def main(argv):
     command = [os.path.join(ROOT, "deploy", "compose"), "envelope", "--directions-deg",
                ",".join(f"{d:g}" for d in DIRECTIONS), "--stabilizer", "off", "--duration-s", str(DURATION_S),
                "--tolerance-Ns", str(TOLERANCE_NS), "--check-below", "1", "--backend", args.backend, "--push-steps", str(args.push_steps),
-               "--out", out]
+               "--seed", str(SEED), "--out", out]
     if args.domain is not None:
         command += ["--domain", str(args.domain)]
     env = dict(os.environ, LOLA_COMPOSE_NO_BUILD="1")
@@ -65,6 +68,7 @@ def main(argv):
                 "timing", "lipm", "results"):
         check(key in d, f"envelope.json has no '{key}'")
     check(d["backend"] == args.backend and d["stabilizer_modes"] == ["off"], "backend or modes")
+    check(d.get("seed") == SEED, f"seed {d.get('seed')}")
     check(d["directions_deg"] == DIRECTIONS, f"directions {d['directions_deg']}")
     check(d["push"]["duration_s"] == DURATION_S and d["tolerance_Ns"] == TOLERANCE_NS, "push or tolerance")
     t = d["timing"]
@@ -93,6 +97,13 @@ def main(argv):
             check("no stabilizer output" in r["stabilizer_ran"], f"{name}: {r['stabilizer_ran']}")
         runs = r["runs"]
         check(runs, f"{name}: no runs")
+        run_name = f"off_{r['direction_deg']:g}deg_{runs[0]['force_N']:.1f}N" + ("_step1" if args.push_steps > 1 else "")
+        scenario_file = os.path.join(out, "runs", run_name, "envelope_scenario.yaml")
+        if os.path.exists(scenario_file):
+            with open(scenario_file, encoding="utf-8") as stream:
+                check(yaml.safe_load(stream).get("seed") == SEED, f"{scenario_file}: not seed {SEED}")
+        else:
+            check(False, f"no {scenario_file}")
         for run in runs:
             for key in ("force_N", "impulse_Ns", "fell", "final_inclination_deg", "survived",
                         "max_abs_inclination_deg", "stabilizer"):
