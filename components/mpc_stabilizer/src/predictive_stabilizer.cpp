@@ -162,9 +162,11 @@ PredictiveStabilizer::PredictiveStabilizer(const PredictiveStabilizerConfig& con
   else if (config.u_gate.mode == "walking") u_gate_mode_ = UGateMode::kWalking;
   else if (config.u_gate.mode == "always") u_gate_mode_ = UGateMode::kAlways;
   else throw std::invalid_argument("mpc_stabilizer: unknown u_gate.mode '" + config.u_gate.mode + "' (never | walking | always)");
-  if (config.engage.mode == "on_lean") engage_on_lean_ = true;
+  if (config.engage.mode == "on_lean")
+    engage_on_lean_ = true;
   else if (config.engage.mode != "always")
-    throw std::invalid_argument("mpc_stabilizer: unknown engage.mode '" + config.engage.mode + "' (always | on_lean)");
+    throw std::invalid_argument("mpc_stabilizer: unknown engage.mode '" + config.engage.mode +
+                                "' (always | on_lean)");
   const std::string& eq = config.equilibrium_torque;
   equilibrium_ = {eq == "both" || eq == "sagittal", eq == "both" || eq == "lateral"};
   const std::string& ng = config.nominal_gait.directions;
@@ -205,7 +207,8 @@ void PredictiveStabilizer::update_engagement(const StabilizerInput& in, const TF
     const auto du = static_cast<std::size_t>(direction_index(d));
     const double lean = direction_inclination(in.inclination, frame, d) +
                         g.rate_time_s * direction_inclination(in.inclination_rate, frame, d);
-    above[du] = std::abs(lean) > (d == Direction::kSagittal ? g.sagittal_lean_rad : g.lateral_lean_rad);
+    above[du] =
+        std::abs(lean) > (d == Direction::kSagittal ? g.sagittal_lean_rad : g.lateral_lean_rad);
   }
   if (g.together) above[0] = above[1] = above[0] || above[1];
   for (std::size_t du = 0; du < 2; ++du) {

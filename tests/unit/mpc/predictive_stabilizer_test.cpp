@@ -338,7 +338,8 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
     // A lean below the bound: answered until hold_s after the push's lean, then not.
     const auto hold_ticks = static_cast<uint64_t>(std::lround(c.engage.hold_s * 1000.0));
     const double small_rate = rate / 3.0;
-    const StabilizerResult held = stabilizer.solve(leaning(tick + hold_ticks, small_rate, 0.0), s.plan);
+    const StabilizerResult held =
+        stabilizer.solve(leaning(tick + hold_ticks, small_rate, 0.0), s.plan);
     EXPECT_FALSE(silent(held, 0)) << "still within hold_s";
     const StabilizerResult after =
         stabilizer.solve(leaning(tick + hold_ticks + 40, small_rate, 0.0), s.plan);

@@ -92,8 +92,8 @@ struct EngageConfig {
   // in every single support, the sagittal one 0.2 deg.
   double sagittal_lean_rad = 0.035;
   double lateral_lean_rad = 0.035;
-  double rate_time_s = 0.1;     // lean = |phi + rate_time_s phidot| [s]
-  double hold_s = 1.6;  // stays engaged this long after the lean was last above its lean_rad [s]
+  double rate_time_s = 0.1;  // lean = |phi + rate_time_s phidot| [s]
+  double hold_s = 1.6;    // stays engaged this long after the lean was last above its lean_rad [s]
   bool together = false;  // a lean above its bound in one direction engages both
   template <class V>
   void visit(V& v) {
@@ -102,7 +102,8 @@ struct EngageConfig {
             config::Range{0.0, 1.0});
     v.field("lateral_lean_rad", lateral_lean_rad, "engages above this lateral lean [rad]",
             config::Range{0.0, 1.0});
-    v.field("rate_time_s", rate_time_s, "lean = |phi + this * phidot| [s]", config::Range{0.0, 2.0});
+    v.field("rate_time_s", rate_time_s, "lean = |phi + this * phidot| [s]",
+            config::Range{0.0, 2.0});
     v.field("hold_s", hold_s, "engaged after the lean was last above its lean_rad [s]",
             config::Range{0.0, 60.0});
     v.field("together", together, "a lean in one direction engages both");
@@ -263,7 +264,7 @@ class PredictiveStabilizer {
     double time_constant = 0.3;  // sqrt(h / g) of the heuristic (21) [s]
     double elapsed = 0.0;        // since the previous solve's apply_tick [s]
     bool walking = false;        // the plan walks (plan_walks)
-    std::array<bool, 2> engaged{true, true};        // per direction (EngageConfig)
+    std::array<bool, 2> engaged{true, true};         // per direction (EngageConfig)
     std::array<bool, 2> just_engaged{false, false};  // engaged with this solve
   };
   // With nominal_gait on for d: learns this solve's initial state, and sets the horizon's
