@@ -82,10 +82,10 @@ struct UGateConfig {
 /// resists the planned weight shift, the first steps are moved, and the gait the push meets
 /// has drifted 4-5 cm from the plan (components/mpc_stabilizer/README.md, "Engaged by a
 /// push"). on_lean: a direction's output (u, Delta L, Delta c, Delta z) is 0 until its
-/// measured lean |phi + rate_time_s phidot| exceeds its lean_rad, and stays on until hold_s
-/// after the lean was last above it. Disengaged, nothing is optimized and a moved foot lands where
-/// it is going; a step in the air when it engages starts from (21)'s Delta L^0, as a new step
-/// does.
+/// measured lean |phi + rate_time_s phidot| exceeds its lean_rad (with `together`, either
+/// direction's), and stays on until hold_s after the lean was last above it. Disengaged,
+/// nothing is optimized and a moved foot lands where it is going; a step in the air when it
+/// engages starts from (21)'s Delta L^0, as a new step does.
 struct EngageConfig {
   std::string mode = "always";  // always | on_lean
   // Engages above this lean [rad]. Per direction: stepping in place the lateral lean is ~1 deg
