@@ -59,7 +59,10 @@ components:
     required: true
   record:
     executable: lola_record
-    args: [--out, "${out}"]
+    # A recorder behind the simulator on a loaded machine works off the backlog at the stop
+    # (components/record/README.md): up to 10 s, within the 12 s compose gives it before SIGTERM.
+    args: [--out, "${out}", --drain-max-s, "10"]
+    stop_timeout_s: 12
     depends_on: [sim]
     ready: {line: READY, timeout_s: 30}
     restart: {policy: never}

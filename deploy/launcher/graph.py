@@ -15,6 +15,7 @@ import yaml
 BUILTIN_VARS = ("domain", "run_dir", "root", "bin")
 RESTART_POLICIES = ("always", "on-failure", "never")
 DEFAULT_READY_TIMEOUT_S = 10.0
+DEFAULT_STOP_TIMEOUT_S = 3.0  # compose's SIGINT, then SIGTERM after this (a component's stop_timeout_s)
 
 _NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_-]*\Z")
 _VAR_NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -24,7 +25,7 @@ _REFERENCE_RE = re.compile(r"\$(?:(\$)|\{([A-Za-z_][A-Za-z0-9_]*)\}|(\{))")
 _TAG = "tag:yaml.org,2002:"
 _TOP_KEYS = ("name", "description", "vars", "components")
 _COMPONENT_KEYS = ("executable", "args", "env", "depends_on", "ready", "restart", "required",
-                   "exits_graph")
+                   "exits_graph", "stop_timeout_s")
 _READY_KEYS = ("line", "timeout_s")
 _RESTART_KEYS = ("policy", "backoff_s", "backoff_max_s", "max_retries")
 
@@ -74,6 +75,7 @@ class ComponentSpec:
     restart: Restart
     required: bool
     exits_graph: bool
+    stop_timeout_s: float = DEFAULT_STOP_TIMEOUT_S  # from SIGINT to SIGTERM when compose stops it
 
 
 @dataclasses.dataclass(frozen=True)
@@ -131,6 +133,7 @@ class Graph:
                                 if v is not None}
             entry["required"] = spec.required
             entry["exits_graph"] = spec.exits_graph
+            entry["stop_timeout_s"] = spec.stop_timeout_s
             components[name] = entry
         return {"name": self.name, "description": self.description,
                 "vars": {key: escape(value) for key, value in self.vars.items()},
@@ -291,12 +294,16 @@ class _Checker:
         if exits_graph and restart and restart.policy == "always":
             self.problem(fields["exits_graph"], f"{key_path}.exits_graph",
                          "a component that ends the graph cannot have restart policy 'always'")
-        if None in (executable, restart) or None in args or None in env.values():
+        stop_timeout_s = DEFAULT_STOP_TIMEOUT_S
+        if "stop_timeout_s" in fields:
+            stop_timeout_s = self.number(fields["stop_timeout_s"], f"{key_path}.stop_timeout_s",
+                                         positive=True)
+        if None in (executable, restart, stop_timeout_s) or None in args or None in env.values():
             return None
         spec = ComponentSpec(name=name, executable=executable, args=args, env=env,
                              depends_on=tuple(d for d in depends_on if d is not None),
                              ready=ready, restart=restart, required=bool(required),
-                             exits_graph=bool(exits_graph))
+                             exits_graph=bool(exits_graph), stop_timeout_s=stop_timeout_s)
         return spec, fields.get("depends_on")
 
     def ready(self, node, key_path):

@@ -481,16 +481,24 @@ class Supervisor:
             self._stop(self.shutdown_queue[0], "shutdown")
 
     def _stop(self, c, reason):
-        sig, wait_s = STOP_SEQUENCE[0]
-        c.stop = _Stop(reason, 0, time.monotonic() + wait_s)
+        sig, _ = STOP_SEQUENCE[0]
+        c.stop = _Stop(reason, 0, time.monotonic() + self._stage_wait_s(c, 0))
         c.state, c.ready_deadline = "stopping", None
         _signal_group(c.proc.pid, sig)
 
+    @staticmethod
+    def _stage_wait_s(c, stage):
+        """How long compose waits after stage's signal: the SIGINT's is the component's
+        stop_timeout_s (the graph; 3 s by default), the others are STOP_SEQUENCE's."""
+        return c.spec.stop_timeout_s if stage == 0 else STOP_SEQUENCE[stage][1]
+
     def _escalate(self, c):
-        previous_signal, previous_wait = STOP_SEQUENCE[c.stop.stage]
+        previous_signal, _ = STOP_SEQUENCE[c.stop.stage]
+        previous_wait = self._stage_wait_s(c, c.stop.stage)
         stage = c.stop.stage + 1
         if stage < len(STOP_SEQUENCE):
-            sig, wait_s = STOP_SEQUENCE[stage]
+            sig, _ = STOP_SEQUENCE[stage]
+            wait_s = self._stage_wait_s(c, stage)
             self._log(f"{c.name}: still running {previous_wait:g} s after "
                       f"{previous_signal.name}; sending {sig.name}")
             c.stop.stage, c.stop.deadline = stage, time.monotonic() + wait_s

@@ -21,9 +21,17 @@ int main(int argc, char** argv) {
   node.cli().add("--sensor-wait-ticks", "N",
                  "truth ticks a row waits for its tick's sensors (default 20; 0: none)",
                  &options.sensor_wait_ticks);
+  node.cli().add("--drain-max-s", "S",
+                 "the longest drain of the truth stream at the stop (default 2; below the "
+                 "launcher's time between SIGINT and SIGTERM)",
+                 &options.drain_max_s);
   if (const int rc = node.parse(argc, argv); rc >= 0) return rc;
   if (options.out_dir.empty()) {
     lola::log::error("--out DIR is required");
+    return 2;
+  }
+  if (!(options.drain_max_s >= 0.0 && options.drain_max_s <= 600.0)) {
+    lola::log::error("--drain-max-s must be in [0, 600] s");
     return 2;
   }
   if (options.sensor_wait_ticks < 0) {

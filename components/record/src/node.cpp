@@ -132,6 +132,7 @@ class RecordNode {
       : ctx_(ctx),
         writer_(writer),
         stabilizer_writer_(stabilizer_writer),
+        drain_max_(options.drain_max_s),
         rows_(options.sensor_wait_ticks),
         rows_written_(ctx.health().counter("rows_written")),
         rows_flushed_(ctx.health().counter("rows_flushed")),
@@ -325,10 +326,11 @@ class RecordNode {
   /// (a loaded machine; compose stops it while the simulator still runs) works off what is
   /// still coming, so that the ticks published before the stop are in the file. It goes on
   /// while truth samples arrive faster than the real-time pace (more than kCaughtUpSamples per
-  /// kDrainWindow: a backlog), at most kDrainMax (below compose's 3 s between SIGINT and
-  /// SIGTERM). A caught-up recorder stops after one window; with the simulator stopped, after
-  /// two empty ones once it has the device's tick, after ten (1 s) short of it. What was
-  /// received is recorded in any case (the queue is worked off after the readers are gone).
+  /// kDrainWindow: a backlog), at most kDrainMax (--drain-max-s, below the time compose gives
+  /// it between SIGINT and SIGTERM, the graph's stop_timeout_s). A caught-up recorder stops
+  /// after one window; with the simulator stopped, after two empty ones once it has the
+  /// device's tick, after ten (1 s) short of it. What was received is recorded in any case
+  /// (the queue is worked off after the readers are gone).
   ///
   /// A pace is no proof of being caught up: a recorder starved on a loaded machine takes fewer
   /// than that while it is behind (it stopped 584 ticks short of a lockstep run's end). So
@@ -338,7 +340,7 @@ class RecordNode {
   void drain() {
     constexpr auto kDrainWindow = 100ms;
     constexpr int64_t kCaughtUpSamples = 150;  // 1.5x the 100 samples of 1 kHz in 100 ms
-    constexpr auto kDrainMax = 2s;
+    const auto kDrainMax = drain_max_;
     constexpr auto kReportWait = 250ms;
     constexpr int kEmptyWindowsCaughtUp = 2;  // the simulator stopped after the device's tick
     constexpr int kEmptyWindowsShort = 10;    // 1 s without a sample short of it: it is gone
@@ -421,6 +423,7 @@ class RecordNode {
   bus::NodeContext& ctx_;
   RecordWriter& writer_;
   StabilizerWriter& stabilizer_writer_;
+  std::chrono::duration<double> drain_max_;  // --drain-max-s
   std::mutex queue_mutex_;  // guards queue_ and accepting_ (receive thread and recording thread)
   std::condition_variable not_full_;
   std::deque<Event> queue_;

@@ -12,6 +12,9 @@ namespace lola::record {
 struct RecordOptions {
   std::string out_dir;         // --out DIR: DIR/record.csv and DIR/stabilizer.csv
   int sensor_wait_ticks = 20;  // --sensor-wait-ticks N (RowAssembler)
+  // --drain-max-s S: the longest drain at the stop (RecordNode::drain) [s]; below the time the
+  // launcher gives it between SIGINT and SIGTERM (the graph's stop_timeout_s).
+  double drain_max_s = 2.0;
 };
 
 /// Records until shutdown into `writer` (one row per truth tick) and `stabilizer_writer` (one

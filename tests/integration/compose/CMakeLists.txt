@@ -28,6 +28,6 @@ compose_test(ComposeTest.SigintLeavesNoProcessAndNoSharedMemoryFile 180 RUN_SERI
 compose_test(ComposeTest.RestartVerbStartsANewProcessAndDownStopsTheGraph 180)
 compose_test(ComposeTest.UsageErrorsExitWith2 90)
 foreach(case UnknownKey MissingExecutable BadRestartPolicy YamlSyntaxError DependencyCycle
-             UnknownVariable)
+             UnknownVariable StopTimeoutNotPositive)
   compose_test(Compose/MalformedGraphTest.IsRejectedWithFileLineAndKey/${case} 60)
 endforeach()

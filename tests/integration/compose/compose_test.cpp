@@ -388,7 +388,9 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"DependencyCycle", "dependency_cycle.yaml",
                   "5: components.a.depends_on: dependency cycle: a -> b -> a"},
         Malformed{"UnknownVariable", "unknown_variable.yaml",
-                  "6: components.pong.args[1]: unknown variable ${transprot}"}),
+                  "6: components.pong.args[1]: unknown variable ${transprot}"},
+        Malformed{"StopTimeoutNotPositive", "bad_stop_timeout.yaml",
+                  "5: components.pong.stop_timeout_s: must be greater than 0, not 0"}),
     [](const ::testing::TestParamInfo<Malformed>& param) { return std::string(param.param.name); });
 
 TEST_F(ComposeTest, UsageErrorsExitWith2) {

@@ -1,0 +1,5 @@
+name: bad-stop-timeout
+components:
+  pong:
+    executable: /bin/true
+    stop_timeout_s: 0
