@@ -2,10 +2,11 @@
 # (`stabilizer.horizon_s` 0.72, 0.8, 0.96). Stepping in place, 87 N forward for 0.2 s at the
 # torso, 0.1 step after a liftoff of the left foot (t = 4.331 s). The max inclination in the
 # pushed direction, the longer horizon doing better as in the paper: in lola_closed_loop
-# 7.40 / 7.22 / 6.46 deg (seeds 2, 3: 7.66 / 7.19 / 6.15, 7.27 / 7.16 / 6.74; ctest
+# 8.10 / 7.93 / 7.16 deg (seeds 2, 3: 7.89 / 7.65 / 7.34, 7.89 / 7.26 / 6.96; ctest
 # mpc.fig7_horizon_ordering); on the bus graph (`deploy/compose run --scenario fig7_push --set
-# stabilizer.horizon_s=0.72` ...; tools/plot_horizon.py plots them) 7.62 / 7.41 / 6.85 deg.
-# Other pushes do not all keep this order (README Numbers).
+# stabilizer.horizon_s=0.72` ...; tools/plot_horizon.py plots them) 8.10 / 7.25 / 6.93 deg.
+# 87 N since the mpc is engaged by a push (82 N before); other pushes do not all keep this
+# order, on all three seeds only 87 N of 60-110 N (README Numbers).
 description: "Fig. 7: stepping in place, one 0.2 s push at the torso, 87 N forward"
 duration_s: 8.0
 seed: 1
