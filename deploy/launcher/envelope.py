@@ -110,11 +110,11 @@ def predicted_liftoff_tick(plan, step_time_s):
 
 # --- one run --------------------------------------------------------------------------------
 
-def _scenario_document(base, args, mode, duration_s, push):
+def _scenario_document(base, args, seed, mode, duration_s, push):
     doc = {"description": f"compose envelope: {args.gait}, stabilizer {mode}"
                           + (f", push {push['force_N']} N" if push else ", baseline"),
            "duration_s": round(duration_s, 3),
-           "seed": args.seed if getattr(args, "seed", None) is not None else base.get("seed", 1),
+           "seed": seed,
            "gait": base["gait"],
            "terrain": {"kind": "flat"},
            "stabilizer": {"mode": mode, "horizon_s": args.horizon_s},
@@ -133,7 +133,7 @@ def _run(ctx, name, mode, push):
     with open(scenario_file, "w", encoding="utf-8") as stream:
         # a run ends after_push_s after its push's end (the baseline: after the last push step's)
         duration_s = (push["start_s"] + push["duration_s"] + ctx["args"].after_push_s) if push else ctx["duration_s"]
-        yaml.safe_dump(_scenario_document(ctx["base"], ctx["args"], mode, duration_s, push), stream,
+        yaml.safe_dump(_scenario_document(ctx["base"], ctx["args"], ctx["seed"], mode, duration_s, push), stream,
                        sort_keys=False, default_flow_style=None)
     started = time.monotonic()
     if ctx["args"].backend == "closed_loop":
@@ -276,10 +276,10 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     push_start_tick = liftoff + round(args.phase * step_ticks)
     # --push-steps: the same push after the liftoffs of the same foot that follow, two steps apart
     last_push_tick = push_start_tick + 2 * step_ticks * (args.push_steps - 1)
-    ctx = {"args": args, "root": root, "bin_dir": bin_dir, "out": out, "domain": domain, "base": base,
-           "duration_s": last_push_tick * TICK_S + args.duration_s + args.after_push_s,
-           "env": dict(os.environ, LOLA_COMPOSE_NO_BUILD="1", LOLA_BIN_DIR=bin_dir)}
     seed = args.seed if getattr(args, "seed", None) is not None else base.get("seed", 1)
+    ctx = {"args": args, "root": root, "bin_dir": bin_dir, "out": out, "domain": domain, "base": base,
+           "seed": seed, "duration_s": last_push_tick * TICK_S + args.duration_s + args.after_push_s,
+           "env": dict(os.environ, LOLA_COMPOSE_NO_BUILD="1", LOLA_BIN_DIR=bin_dir)}
     print(f"[envelope] {args.gait}, backend {args.backend}, stabilizer {','.join(modes)}, directions "
           f"{','.join(f'{d:g}' for d in directions)} deg, seed {seed}; results in {scenario._display(out)}",
           flush=True)

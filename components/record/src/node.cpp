@@ -326,7 +326,7 @@ class RecordNode {
   /// (a loaded machine; compose stops it while the simulator still runs) works off what is
   /// still coming, so that the ticks published before the stop are in the file. It goes on
   /// while truth samples arrive faster than the real-time pace (more than kCaughtUpSamples per
-  /// kDrainWindow: a backlog), at most kDrainMax (--drain-max-s, below the time compose gives
+  /// kDrainWindow: a backlog), at most drain_max_ (--drain-max-s, below the time compose gives
   /// it between SIGINT and SIGTERM, the graph's stop_timeout_s). A caught-up recorder stops
   /// after one window; with the simulator stopped, after two empty ones once it has the
   /// device's tick, after ten (1 s) short of it. What was received is recorded in any case
@@ -340,7 +340,6 @@ class RecordNode {
   void drain() {
     constexpr auto kDrainWindow = 100ms;
     constexpr int64_t kCaughtUpSamples = 150;  // 1.5x the 100 samples of 1 kHz in 100 ms
-    const auto kDrainMax = drain_max_;
     constexpr auto kReportWait = 250ms;
     constexpr int kEmptyWindowsCaughtUp = 2;  // the simulator stopped after the device's tick
     constexpr int kEmptyWindowsShort = 10;    // 1 s without a sample short of it: it is gone
@@ -369,12 +368,12 @@ class RecordNode {
       const bool reached = truth_tick_max_.load() >= target;
       // Silence short of the device's tick is a receive thread held up on a loaded machine
       // (a 97 s wall lockstep run stopped 156 ticks short after two empty windows): the
-      // samples are still in the writer's history, so wait for them, up to kDrainMax.
+      // samples are still in the writer's history, so wait for them, up to drain_max_.
       const int empty_limit = reached ? kEmptyWindowsCaughtUp : kEmptyWindowsShort;
       if ((reached && in_window > 0 && in_window <= kCaughtUpSamples) ||
           empty_windows >= empty_limit)
         break;
-      if (spent >= kDrainMax) {
+      if (spent >= drain_max_) {
         log::warn("shutdown: still ", in_window, " truth samples per 100 ms after ",
                   std::chrono::duration_cast<std::chrono::milliseconds>(spent).count(),
                   " ms of draining; stopping (the rest is not recorded)");

@@ -97,8 +97,7 @@ def main(argv):
             check("no stabilizer output" in r["stabilizer_ran"], f"{name}: {r['stabilizer_ran']}")
         runs = r["runs"]
         check(runs, f"{name}: no runs")
-        run_name = f"off_{r['direction_deg']:g}deg_{runs[0]['force_N']:.1f}N" + ("_step1" if args.push_steps > 1 else "")
-        scenario_file = os.path.join(out, "runs", run_name, "envelope_scenario.yaml")
+        scenario_file = os.path.join(out, runs[0].get("dir", ""), "envelope_scenario.yaml")  # dir: relative to out
         if os.path.exists(scenario_file):
             with open(scenario_file, encoding="utf-8") as stream:
                 check(yaml.safe_load(stream).get("seed") == SEED, f"{scenario_file}: not seed {SEED}")
