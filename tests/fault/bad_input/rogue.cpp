@@ -190,11 +190,17 @@ int main(int argc, char** argv) {
     msg::JointCommand c;
     eprosima::fastdds::dds::SampleInfo info;
     const auto own = device_command.dds()->guid();
+    const auto own_sensors = sensors.dds()->guid();
     while (watching.load()) {
       while (health.take_one(h))
         board.update(h);
-      while (sensors_in.take_one(s))
-        now_tick = std::max<uint64_t>(now_tick.load(), s.tick());
+      // The graph's time from the hal's samples only: our own future_tick sample would move
+      // it 100000 ticks ahead, and the second round's stale ticks with it.
+      while (sensors_in.dds()->take_next_sample(&s, &info) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+        if (info.valid_data &&
+            eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle) != own_sensors)
+          now_tick = std::max<uint64_t>(now_tick.load(), s.tick());
       while (device_command_in.dds()->take_next_sample(&c, &info) ==
              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
@@ -460,11 +466,6 @@ int main(int argc, char** argv) {
       pause();
     }
   }
-  std::this_thread::sleep_for(1500ms);  // the last health reports (10 Hz) after the attack
-  const auto after = board.snapshot();
-  watching = false;
-  watcher.join();
-
   // What "rejected" means per topic: the consumer's refusal counter grew by at least the
   // malformed samples sent there (every one is malformed: none may be accepted). Topics
   // without an entry have no consumer that acts on them (health) or no counter yet (README).
@@ -491,7 +492,9 @@ int main(int argc, char** argv) {
       {"sim/push", "lola_sim", "pushes_rejected"},
       {"stabilizer", "lola_local_stabilizer_ik", "stabilizer_rejected"},
   };
-  auto delta_of = [&](const std::string& component, const std::string& counter) -> int64_t {
+  using Snapshot = std::map<std::string, std::map<std::string, int64_t>>;
+  auto delta_of = [&](const Snapshot& after, const std::string& component,
+                      const std::string& counter) -> int64_t {
     int64_t now = 0, base = 0;
     if (auto c = after.find(component); c != after.end())
       if (auto v = c->second.find(counter); v != c->second.end()) now = v->second;
@@ -499,29 +502,66 @@ int main(int argc, char** argv) {
       if (auto v = c->second.find(counter); v != c->second.end()) base = v->second;
     return now - base;
   };
+  struct Check {
+    const Expectation* expectation;
+    int sent;
+    int64_t delta;
+    bool ok() const { return delta >= sent; }
+  };
+  auto check_all = [&](const Snapshot& after) {
+    std::vector<Check> result;
+    for (const Expectation& e : expectations) {
+      auto topic = sent.find(e.topic);
+      if (topic == sent.end()) continue;
+      int total = 0;
+      for (const auto& [kind, n] : topic->second)
+        total += n;
+      int64_t d = 0;  // "a+b": the sum of the counters' changes
+      for (std::size_t begin = 0; begin <= std::strlen(e.counter);) {
+        const std::string rest = e.counter + begin;
+        const std::size_t plus = rest.find('+');
+        d += delta_of(after, e.component, rest.substr(0, plus));
+        begin += plus == std::string::npos ? rest.size() + 1 : plus + 1;
+      }
+      result.push_back({&e, total, d});
+    }
+    return result;
+  };
+  // The last health reports (10 Hz) after the attack. Under load a lockstep graph runs
+  // slower than the wall clock, so the refusals may take longer than one report to show:
+  // wait until every counter has caught up, up to kSettle. Waiting longer cannot turn an
+  // accepted sample into a refused one, so the verdict is not weakened by it.
+  constexpr std::chrono::milliseconds kMinSettle = 1500ms, kSettle = 15s;
+  const auto attack_end = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(kMinSettle);
+  Snapshot after = board.snapshot();
+  std::vector<Check> results = check_all(after);
+  auto all_ok = [](const std::vector<Check>& r) {
+    return std::all_of(r.begin(), r.end(), [](const Check& c) { return c.ok(); });
+  };
+  while (!all_ok(results) && std::chrono::steady_clock::now() - attack_end < kSettle) {
+    std::this_thread::sleep_for(100ms);
+    after = board.snapshot();
+    results = check_all(after);
+  }
+  std::printf("bad_input_rogue: counters read %.1f s after the attack, at tick %llu\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - attack_end).count(),
+              static_cast<unsigned long long>(now_tick.load()));
+  watching = false;
+  watcher.join();
+
   std::string checks;
   bool all_rejected = true;
-  for (const Expectation& e : expectations) {
-    auto topic = sent.find(e.topic);
-    if (topic == sent.end()) continue;
-    int total = 0;
-    for (const auto& [kind, n] : topic->second)
-      total += n;
-    int64_t d = 0;  // "a+b": the sum of the counters' changes
-    for (std::size_t begin = 0; begin <= std::strlen(e.counter);) {
-      const std::string rest = e.counter + begin;
-      const std::size_t plus = rest.find('+');
-      d += delta_of(e.component, rest.substr(0, plus));
-      begin += plus == std::string::npos ? rest.size() + 1 : plus + 1;
-    }
-    const bool ok = d >= total;
-    all_rejected = all_rejected && ok;
+  for (const Check& c : results) {
+    const Expectation& e = *c.expectation;
+    all_rejected = all_rejected && c.ok();
     checks += std::string(checks.empty() ? "" : ",") + "\n    {\"topic\": \"" + e.topic +
               "\", \"counter\": \"" + e.component + "." + e.counter +
-              "\", \"sent\": " + std::to_string(total) + ", \"delta\": " + std::to_string(d) +
-              ", \"ok\": " + (ok ? "true" : "false") + "}";
+              "\", \"sent\": " + std::to_string(c.sent) +
+              ", \"delta\": " + std::to_string(c.delta) +
+              ", \"ok\": " + (c.ok() ? "true" : "false") + "}";
     std::printf("bad_input_rogue: %-22s %s.%s +%lld for %d sent: %s\n", e.topic, e.component,
-                e.counter, static_cast<long long>(d), total, ok ? "ok" : "NOT REJECTED");
+                e.counter, static_cast<long long>(c.delta), c.sent, c.ok() ? "ok" : "NOT REJECTED");
   }
 
   // Write everything: what was sent, every counter's change, the device/command check.

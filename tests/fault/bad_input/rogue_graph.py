@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A rogue participant on the domain of a running graph (issue 7, "Bad input", messages).
 
-Plays step_in_place (10 s, lockstep) through deploy/compose run on DOMAIN and runs
+Plays step_in_place (20 s, lockstep: time for the refusals to show, see rogue.cpp) through deploy/compose run on DOMAIN and runs
 bad_input_rogue on the same domain once the graph runs. Lockstep on purpose: every reader of
 the loop is RELIABLE there, so each rogue sample is delivered and checked (in realtime a
 KEEP_LAST 1 reader may overwrite it before it is read, and the counts would vary), and the
@@ -27,7 +27,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..")
 TOPICS = ("device/state,control/joint_command,device/command,plan,user/command,sim/push,health,"
           "estimate,stabilizer,control/modification,sim/truth,sim/control,sensors")
 KINDS = "nan,inf,wrong_size,stale_tick,future_tick,out_of_limit"
-MIN_TOUCHDOWNS = 8  # 11 in an undisturbed run (0.8 s steps from t = 0.8 s)
+MIN_TOUCHDOWNS = 18  # 23 in an undisturbed run (0.8 s steps from t = 0.8 s)
 
 
 def main():
@@ -44,7 +44,7 @@ def main():
                    SKIP_DEFAULT_XML_FILE="1")
         compose = subprocess.Popen(
             [os.path.join(ROOT, "deploy", "compose"), "run", "--scenario", "step_in_place",
-             "--set", "duration_s=10", "--domain", str(args.domain),
+             "--set", "duration_s=20", "--domain", str(args.domain),
              "--out", os.path.join(tmp, "out"), "--runs-dir", os.path.join(tmp, "runs"),
              "--no-plots"],
             cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -74,7 +74,7 @@ def main():
                 touchdowns = json.load(stream).get("foot_placement_error_m", {}).get("touchdowns", 0)
             print(f"rogue_graph: {touchdowns} touchdowns")
             if touchdowns < MIN_TOUCHDOWNS:
-                problems.append(f"{touchdowns} touchdowns in 10 s of stepping in place "
+                problems.append(f"{touchdowns} touchdowns in 20 s of stepping in place "
                                 f"(at least {MIN_TOUCHDOWNS}: the gait was abandoned)")
         else:
             problems.append("no metrics.json")
