@@ -28,6 +28,8 @@ engage:                        # when the mpc acts at all, per direction (README
   mode: on_lean                # always | on_lean: no output until the measured lean exceeds its lean_rad
   sagittal_lean_rad: 0.02      # |phi + rate_time_s phidot| that engages the sagittal direction [rad] (1.1 deg)
   lateral_lean_rad: 0.045      # and the lateral one [rad] (2.6 deg; stepping in place it leans ~1 deg in single support)
+  walking_sagittal_lean_rad: 0.035  # the sagittal bound while the plan walks (u_gate.walking_stride_m) [rad] (2.0 deg; walking at 0.3 m/s leans up to 1.8 deg by itself); < 0: sagittal_lean_rad
+  walking_lateral_lean_rad: -1.0    # the lateral one; < 0: lateral_lean_rad (walking leans up to 2.0 deg sideways)
   rate_time_s: 0.1             # [s]
   hold_s: 1.6                  # engaged this long after the lean was last above its lean_rad [s] (two steps)
   together: true               # a lean above its bound in one direction engages both

@@ -207,8 +207,13 @@ void PredictiveStabilizer::update_engagement(const StabilizerInput& in, const TF
     const auto du = static_cast<std::size_t>(direction_index(d));
     const double lean = direction_inclination(in.inclination, frame, d) +
                         g.rate_time_s * direction_inclination(in.inclination_rate, frame, d);
-    above[du] =
-        std::abs(lean) > (d == Direction::kSagittal ? g.sagittal_lean_rad : g.lateral_lean_rad);
+    const bool sagittal = d == Direction::kSagittal;
+    const double walking_bound =
+        sagittal ? g.walking_sagittal_lean_rad : g.walking_lateral_lean_rad;
+    const double bound = c.walking && walking_bound >= 0.0
+                             ? walking_bound
+                             : (sagittal ? g.sagittal_lean_rad : g.lateral_lean_rad);
+    above[du] = std::abs(lean) > bound;
   }
   if (g.together) above[0] = above[1] = above[0] || above[1];
   for (std::size_t du = 0; du < 2; ++du) {

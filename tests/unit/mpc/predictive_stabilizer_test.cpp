@@ -353,6 +353,37 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
   EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
 }
 
+// Walking, the gait leans forward by itself (0.3 m/s: 0.7 deg on average, up to 1.8 deg, above
+// the in-place bound of 1.1 deg): engage.walking_sagittal_lean_rad is the bound then, so that
+// an undisturbed walk is left alone; a lean above it still engages.
+TEST(PredictiveStabilizer, WhileWalkingTheWalkingLeanBoundEngages) {
+  const SteppingInPlace s;
+  const pattern::WalkingPattern walking = walking_plan(s.robot);
+  ASSERT_GT(walking.footsteps.size(), 4u);
+  const pattern::Footstep& step = walking.footsteps[3];  // a step of the walk, not its start
+  const auto tick = static_cast<uint64_t>(
+      std::lround((step.t_liftoff_s + 0.1 * (step.t_touchdown_s - step.t_liftoff_s)) * 1000.0));
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.engage.mode = "on_lean";
+  c.engage.together = true;
+  c.engage.sagittal_lean_rad = 0.02;
+  auto engaged = [&](double walking_bound, double lean_rad, const pattern::WalkingPattern& plan,
+                     uint64_t at) {
+    c.engage.walking_sagittal_lean_rad = walking_bound;
+    PredictiveStabilizer stabilizer(c, s.masses);
+    const StabilizerResult& r =
+        stabilizer.solve(leaning(at, lean_rad / c.engage.rate_time_s, 0.0), plan);
+    EXPECT_TRUE(r.has_step);
+    return r.stats[0].iterations > 0;
+  };
+  EXPECT_TRUE(engaged(-1.0, 0.028, walking, tick)) << "no walking bound: the in-place one";
+  EXPECT_FALSE(engaged(0.035, 0.028, walking, tick)) << "below the walking bound";
+  EXPECT_TRUE(engaged(0.035, 0.045, walking, tick)) << "above it";
+  EXPECT_TRUE(engaged(0.035, 0.028, s.plan, s.tick_in_swing(0.1)))
+      << "stepping in place the walking bound does not apply";
+}
+
 TEST(PredictiveStabilizer, AGateThatNeverOpensOrAnUnknownGateIsRefused) {
   const SteppingInPlace s;
   PredictiveStabilizerConfig c = s.config.algorithm;

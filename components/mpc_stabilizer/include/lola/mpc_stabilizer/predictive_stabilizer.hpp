@@ -92,6 +92,10 @@ struct EngageConfig {
   // in every single support, the sagittal one 0.2 deg.
   double sagittal_lean_rad = 0.035;
   double lateral_lean_rad = 0.035;
+  // The bounds while the plan walks (SolveContext::walking) [rad]; < 0: the ones above.
+  // Walking at 0.3 m/s the sagittal lean is ~0.7 deg on average and up to 1.8 deg.
+  double walking_sagittal_lean_rad = -1.0;
+  double walking_lateral_lean_rad = -1.0;
   double rate_time_s = 0.1;  // lean = |phi + rate_time_s phidot| [s]
   double hold_s = 1.6;    // stays engaged this long after the lean was last above its lean_rad [s]
   bool together = false;  // a lean above its bound in one direction engages both
@@ -102,6 +106,10 @@ struct EngageConfig {
             config::Range{0.0, 1.0});
     v.field("lateral_lean_rad", lateral_lean_rad, "engages above this lateral lean [rad]",
             config::Range{0.0, 1.0});
+    v.field("walking_sagittal_lean_rad", walking_sagittal_lean_rad,
+            "sagittal bound while walking [rad], < 0: sagittal_lean_rad", config::Range{-1.0, 1.0});
+    v.field("walking_lateral_lean_rad", walking_lateral_lean_rad,
+            "lateral bound while walking [rad], < 0: lateral_lean_rad", config::Range{-1.0, 1.0});
     v.field("rate_time_s", rate_time_s, "lean = |phi + this * phidot| [s]",
             config::Range{0.0, 2.0});
     v.field("hold_s", hold_s, "engaged after the lean was last above its lean_rad [s]",
