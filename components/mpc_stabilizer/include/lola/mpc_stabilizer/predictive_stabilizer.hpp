@@ -85,7 +85,9 @@ struct UGateConfig {
 /// measured lean |phi + rate_time_s phidot| exceeds its lean_rad (with `together`, either
 /// direction's), and stays on until hold_s after the lean was last above it. Disengaged,
 /// nothing is optimized and a moved foot lands where it is going; a step in the air when it
-/// engages starts from (21)'s Delta L^0, as a new step does.
+/// engages starts from (21)'s Delta L^0, as a new step does. While the plan walks
+/// (SolveContext::walking) the walking_*_lean_rad bounds apply: the walking gait leans by
+/// itself, and with the in-place bound the whole walk ran engaged.
 struct EngageConfig {
   std::string mode = "always";  // always | on_lean
   // Engages above this lean [rad]. Per direction: stepping in place the lateral lean is ~1 deg
