@@ -22,6 +22,13 @@
 namespace lola::mpc_stabilizer {
 namespace {
 
+/// The device tick `fraction` of `step`'s swing after its liftoff (a plan from tick 0: plan
+/// times, so ticks = ms).
+uint64_t tick_in_swing(const pattern::Footstep& step, double fraction) {
+  return static_cast<uint64_t>(std::lround(
+      (step.t_liftoff_s + fraction * (step.t_touchdown_s - step.t_liftoff_s)) * 1000.0));
+}
+
 struct SteppingInPlace {
   model::Robot robot = model::load_robot(std::string(LOLA_ROBOT_DIR) + "/lola.urdf",
                                          std::string(LOLA_ROBOT_DIR) + "/lola.yaml");
@@ -44,9 +51,7 @@ struct SteppingInPlace {
   const pattern::Footstep& first_step() const { return plan.footsteps.at(0); }
   /// The device tick `fraction` of the first step's swing after its liftoff.
   uint64_t tick_in_swing(double fraction) const {
-    const auto& s = first_step();
-    return static_cast<uint64_t>(
-        std::lround((s.t_liftoff_s + fraction * (s.t_touchdown_s - s.t_liftoff_s)) * 1000.0));
+    return mpc_stabilizer::tick_in_swing(first_step(), fraction);
   }
   PredictiveStabilizer make(const std::string& mode) const {
     PredictiveStabilizerConfig c = config.algorithm;
@@ -360,9 +365,8 @@ TEST(PredictiveStabilizer, WhileWalkingTheWalkingLeanBoundEngages) {
   const SteppingInPlace s;
   const pattern::WalkingPattern walking = walking_plan(s.robot);
   ASSERT_GT(walking.footsteps.size(), 4u);
-  const pattern::Footstep& step = walking.footsteps[3];  // a step of the walk, not its start
-  const auto tick = static_cast<uint64_t>(
-      std::lround((step.t_liftoff_s + 0.1 * (step.t_touchdown_s - step.t_liftoff_s)) * 1000.0));
+  // a step of the walk, not its start
+  const uint64_t tick = tick_in_swing(walking.footsteps[3], 0.1);
   PredictiveStabilizerConfig c = s.config.algorithm;
   c.mode = "mpc";
   c.engage.mode = "on_lean";
