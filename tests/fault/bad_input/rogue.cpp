@@ -189,8 +189,13 @@ int main(int argc, char** argv) {
     msg::SensorState s;
     msg::JointCommand c;
     eprosima::fastdds::dds::SampleInfo info;
-    const auto own = device_command.dds()->guid();
+    const auto own_commands = device_command.dds()->guid();
     const auto own_sensors = sensors.dds()->guid();
+    // A valid sample of another writer than `own` (the graph's, not ours).
+    auto foreign = [&info](const eprosima::fastrtps::rtps::GUID_t& own) {
+      return info.valid_data &&
+             eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle) != own;
+    };
     while (watching.load()) {
       while (health.take_one(h))
         board.update(h);
@@ -198,13 +203,10 @@ int main(int argc, char** argv) {
       // it 100000 ticks ahead, and the second round's stale ticks with it.
       while (sensors_in.dds()->take_next_sample(&s, &info) ==
              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-        if (info.valid_data &&
-            eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle) != own_sensors)
-          now_tick = std::max<uint64_t>(now_tick.load(), s.tick());
+        if (foreign(own_sensors)) now_tick = std::max<uint64_t>(now_tick.load(), s.tick());
       while (device_command_in.dds()->take_next_sample(&c, &info) ==
              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        if (eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle) == own) continue;
+        if (!foreign(own_commands)) continue;
         ++commands_seen;
         std::string problem;
         for (int j = 0; j < kJoints && problem.empty(); ++j) {
