@@ -143,6 +143,8 @@ def _run(ctx, name, mode, push):
             command += ["--mpc-config", ctx["args"].mpc_config]
         if getattr(ctx["args"], "lsik_config", None):
             command += ["--lsik-config", ctx["args"].lsik_config]
+        if getattr(ctx["args"], "observer", False):
+            command += ["--observer"]
         done = subprocess.run(command, capture_output=True, text=True)
         with open(os.path.join(out, "closed_loop.err"), "w", encoding="utf-8") as stream:
             stream.write(done.stderr)
@@ -259,6 +261,8 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--push-steps: must be in 1..10")
     if getattr(args, "seed", None) is not None and args.seed < 0:
         raise EnvelopeError("--seed: must be >= 0")
+    if getattr(args, "observer", False) and args.backend != "closed_loop":
+        raise EnvelopeError("--observer: only with --backend closed_loop (the graph runs its observer)")
     for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
         path = getattr(args, name, None)
         if not path:

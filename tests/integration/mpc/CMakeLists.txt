@@ -38,3 +38,11 @@ add_test(NAME mpc.walks_with_the_stabilizer
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/walk_mpc_test.py
                  $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/walk_forward.yaml)
 set_tests_properties(mpc.walks_with_the_stabilizer PROPERTIES LABELS integration TIMEOUT 300)
+
+# lola_closed_loop --observer (the observer in the one-process loop, as in the graph):
+# push_in_place with mpc, no fall, a finite estimate in every row after 0.5 s, the inclination
+# used closer to the truth than phi_m without it (two runs, ~8 s).
+add_test(NAME mpc.closed_loop_runs_the_observer
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_observer_test.py
+                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/push_in_place.yaml)
+set_tests_properties(mpc.closed_loop_runs_the_observer PROPERTIES LABELS integration TIMEOUT 300)

@@ -39,7 +39,10 @@
 #include "lola/local_stabilizer_ik/touchdown_detector.hpp"
 #include "lola/mpc_stabilizer/node_config.hpp"
 #include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
+#include "lola/model/inclination.hpp"
 #include "lola/model/robot_description.hpp"
+#include "lola/observer/node_config.hpp"
+#include "lola/observer/robot_parameters.hpp"
 #include "lola/pattern/message_translators.hpp"
 #include "lola/pattern/plan_follower.hpp"
 #include "lola/planner/planner.hpp"
@@ -69,6 +72,8 @@ struct Files {
   std::string planner = LOLA_SOURCE_DIR "/config/planner.yaml";
   std::string lsik = LOLA_SOURCE_DIR "/config/local_stabilizer_ik.yaml";
   std::string mpc = LOLA_SOURCE_DIR "/config/mpc_stabilizer.yaml";
+  std::string observer_config = LOLA_SOURCE_DIR "/config/observer.yaml";
+  bool observer = false;  // the observer's estimate instead of phi_m, as in the graph
   std::string identify;  // fit the prediction model, write the mpc config here
   bool validate = false;   // check the prediction against the truth after each push
   std::string u_probes;    // "T:UX:UY:D;...": known CoM acceleration modifications (identification)
@@ -154,6 +159,23 @@ int run(const Files& files) {
   const bool stabilizing = scenario.stabilizer.mode != "off";
   mpc_stabilizer::StabilizerInput mpc_input;
   local_stabilizer_ik::StabilizerCommand mpc_command;
+
+  // --observer: the observer as its node runs it (components/observer/src/node.cpp): each
+  // sample with the plan at its tick and the executed foot offsets of the tick before; its
+  // valid estimate replaces phi_m for the local stabilizer and starts the MPC (z, zdot, d).
+  std::optional<observer::BipedObserver> observer;
+  if (files.observer) {
+    observer::NodeConfig observer_config;
+    config::load_file(files.observer_config, observer_config);
+    if (observer_config.algorithm.mass_properties_from_robot)
+      observer::apply(observer::robot_mass_properties(robot), observer_config.algorithm.model);
+    observer.emplace(observer_config.algorithm);
+  }
+  observer::SensorInput observer_input;
+  pattern::PatternSample observer_sample;
+  const std::array<Eigen::Vector3d, 2> kNoOffsets{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 2> observer_offsets = kNoOffsets, offsets_before = kNoOffsets;
+  const observer::Estimate* estimate = nullptr;  // this tick's, if valid
   double solve_ms_max = 0.0, solve_ms_sum = 0.0;
   int solves = 0;
 
@@ -250,7 +272,8 @@ int run(const Files& files) {
            "exec_com_x,exec_com_y,left_x,left_y,left_z,right_x,right_y,right_z,plan_left_z,"
            "plan_right_z,fz_l,fz_r,tau_l_x,tau_l_y,tau_r_x,tau_r_y,dT_x,dT_y,cop_d_x,cop_d_y,"
            "rot_l_x,rot_l_y,rot_r_x,rot_r_y,height,fallen,zmp_x,zmp_y,cop_x,cop_y,place_l_x,place_l_y,place_l_z,place_r_x,place_r_y,place_r_z,"
-           "exec_left_x,exec_left_y,exec_left_z,exec_right_x,exec_right_y,exec_right_z\n";
+           "exec_left_x,exec_left_y,exec_left_z,exec_right_x,exec_right_y,exec_right_z,"
+           "est_z_sag,est_z_lat,est_zd_sag,est_zd_lat,est_d_sag,est_d_lat\n";
   }
   hal::DeviceSample device;
   hal::SensorSample sensors;
@@ -267,13 +290,32 @@ int run(const Files& files) {
   for (uint64_t k = 0; k < end; ++k) {
     to_device_sample(sim.readings(), k, device);
     // A rejected sample is not forwarded (as the hal): the controller answers the last good one.
+    estimate = nullptr;
     if (converter.convert(device, sensors)) {
       to_sensor_input(sensors, input);
+      if (observer && plans.has_plan()) {
+        observer_input.tick = k;
+        observer_input.inclination = sensors.inclination;
+        observer_input.inclination_rate = sensors.inclination_rate;
+        for (std::size_t f = 0; f < 2; ++f) observer_input.sole_force[f] = sensors.sole_wrench[f].force.z();
+        const pattern::WalkingPattern& now = plans.active();
+        now.evaluate(now.time_of(k), observer_sample);
+        observer_offsets = offsets_before;  // the modification of command tick k - 1
+        const observer::Estimate& e = observer->step(observer_input, observer_sample, observer_offsets);
+        const Eigen::Vector2d phi = model::inclination_of_lean(e.state[0][1], e.state[1][1], e.frame.yaw);
+        const Eigen::Vector2d rate = model::inclination_of_lean(e.state[0][3], e.state[1][3], e.frame.yaw);
+        if (e.valid && phi.allFinite() && rate.allFinite() && e.state[0].allFinite() && e.state[1].allFinite()) {
+          input.inclination = phi;
+          input.inclination_rate = rate;
+          estimate = &e;
+        }
+      }
     } else {
       ++rejected;
       if (rejected == 1) std::fprintf(stderr, "tick %llu: the hal rejects the sample: %s\n",
                                       static_cast<unsigned long long>(k), converter.reason());
     }
+    for (std::size_t f = 0; f < 2; ++f) offsets_before[f] = modification.foot_offset(static_cast<int>(f)).position;
     while (planner.next_extension() && *planner.next_extension() <= static_cast<planner::Tick>(k + lead)) {
       if (planner.replan(*planner.next_extension()).result != planner::PlanOutcome::Result::kNewPlan) break;
       publish();
@@ -287,6 +329,12 @@ int run(const Files& files) {
       mpc_input.inclination_rate = input.inclination_rate;
       mpc_input.z = {NAN, NAN};
       mpc_input.zd = {0.0, 0.0};
+      mpc_input.disturbance = {0.0, 0.0};
+      if (estimate && mpc_config.estimate_states == "all") {
+        mpc_input.z = {estimate->state[0][0], estimate->state[1][0]};
+        mpc_input.zd = {estimate->state[0][2], estimate->state[1][2]};
+        mpc_input.disturbance = {estimate->state[0][4], estimate->state[1][4]};
+      }
       mpc_input.com_offset = modification.com_offset();
       mpc_input.com_velocity_offset = modification.com_velocity_offset();
       for (int f = 0; f < 2; ++f) mpc_input.foot_offsets[static_cast<std::size_t>(f)] = modification.foot_offset(f).position;
@@ -463,11 +511,13 @@ int run(const Files& files) {
         fz += n;
       }
       if (fz > 0.0) cop /= fz;
+      // The observer's states (--observer; NaN without a valid estimate): [direction][state].
+      const auto est = [&](int d, int i) { return estimate ? estimate->state[static_cast<std::size_t>(d)][i] : NAN; };
       std::snprintf(line, sizeof line,
                     "%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                     "%.5f,%.5f,%.5f,%.5f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,"
                     "%.4f,%.4f,%.5f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
-                    "%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+                    "%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%.6f,%.5f,%.5f,%.3f,%.3f\n",
                     static_cast<unsigned long long>(k + 1), input.inclination.x(), input.inclination.y(),
                     truth.inclination.x(), truth.inclination.y(), truth.com.x(), truth.com.y(),
                     truth.com.z(), sample.com_position.x(), sample.com_position.y(), ex.com_position.x(),
@@ -486,7 +536,8 @@ int run(const Files& files) {
                     st.feet[0].placement.x(), st.feet[0].placement.y(), st.feet[0].placement.z(),
                     st.feet[1].placement.x(), st.feet[1].placement.y(), st.feet[1].placement.z(),
                     ex.feet[0].position.x(), ex.feet[0].position.y(), ex.feet[0].position.z(),
-                    ex.feet[1].position.x(), ex.feet[1].position.y(), ex.feet[1].position.z());
+                    ex.feet[1].position.x(), ex.feet[1].position.y(), ex.feet[1].position.z(),
+                    est(0, 0), est(1, 0), est(0, 2), est(1, 2), est(0, 4), est(1, 4));
       csv << line;
     }
     if (fall_time && static_cast<double>(k) * pattern::kTickPeriodS > *fall_time + 0.5) break;
@@ -551,6 +602,8 @@ int main(int argc, char** argv) {
   cli.add("--planner-config", "FILE", "planner config (planner section)", &files.planner);
   cli.add("--lsik-config", "FILE", "local_stabilizer_ik config", &files.lsik);
   cli.add("--mpc-config", "FILE", "mpc_stabilizer config", &files.mpc);
+  cli.add_switch("--observer", "run the observer: its estimate replaces phi_m for the local stabilizer and the MPC (z, zdot, d too), as in the process graph", &files.observer);
+  cli.add("--observer-config", "FILE", "observer config (with --observer)", &files.observer_config);
   cli.add("--identify", "FILE", "fit the MPC's prediction model to the run (pushes, stabilizer off); write the mpc config", &files.identify);
   cli.add("--u-probes", "LIST", "T_S:UX:UY:DURATION_S;... known CoM acceleration modifications [m/s^2] (T frame) with a prediction window each", &files.u_probes);
   cli.add_switch("--validate", "check the MPC's prediction against the truth after each push (exit 4 if above 25 % of the excursion)", &files.validate);
