@@ -11,29 +11,35 @@ tick_s: 0.001                     # sensor tick = EKF step h [s]
 # (robot_parameters.hpp). false: the values below are used.
 mass_properties_from_robot: true
 
-# The prediction model per direction (lola_mpc ModelParameters; config/mpc_stabilizer.yaml
-# will hold the identified ones, the same for both the observer and the MPC).
+# The prediction model per direction (lola_mpc ModelParameters): the MPC's, the identified
+# contact and stabilization figures of config/mpc_stabilizer.yaml's sagittal / lateral
+# sections, so that the estimate is a state of the model the MPC starts from (test
+# ObserverConfig.ItsModelIsTheMpcStabilizers; copy them here after an --identify). The
+# physical figures (k_c 3e5 N/m per foot, the local stabilizer's K_p 825) put z at -1..-2 mm,
+# where the MPC's model is at rest at -34 mm (sagittal, k_c 8350): every solve started far
+# from its equilibrium, and laterally z reached +31 mm after a push (components/observer/README.md,
+# "One model for the observer and the MPC").
 model:
   sagittal:                       # x: along the heading
     body_mass: 56.8               # m_b [kg] (replaced from the robot, see above)
     foot_mass: 1.6                # m_f per foot [kg] (replaced)
-    body_inertia: 5.0             # Theta [kg m^2] (replaced)
-    contact_stiffness: 3.0e5      # k_c per foot [N/m]: config/robot/lola.yaml contact.stiffness
-    contact_damping: 4.0e3        # d_c per foot [N s/m]: contact.damping
+    body_inertia: 6.0             # Theta [kg m^2] (replaced)
+    contact_stiffness: 8349.89    # k_c per foot [N/m] (identified: an effective value of the robot with its local stabilization)
+    contact_damping: 13290.29     # d_c per foot [N s/m]
     contact_rest_length: 0.0      # z_0 [m]
-    stabilization_kp: 825.0       # K_p of T_s [N m/rad]: the local stabilizer's inclination_stiffness
-    stabilization_kd: 250.0       # K_d of T_s [N m s/rad]: its inclination_damping
-    stabilization_lever: 0.11     # d_edge [m]: half the sole's length (0.22 m)
+    stabilization_kp: 1118.51     # K_p of T_s [N m/rad]
+    stabilization_kd: 242.25      # K_d of T_s [N m s/rad]
+    stabilization_lever: 0.06067  # d_edge [m] (half the sole's length: 0.11)
     gravity: 9.81                 # [m/s^2]
   lateral:                        # y: to the left of the heading
     body_mass: 56.8
     foot_mass: 1.6
-    body_inertia: 5.0
-    contact_stiffness: 3.0e5
-    contact_damping: 4.0e3
+    body_inertia: 6.0
+    contact_stiffness: 25472.44
+    contact_damping: 1386.83
     contact_rest_length: 0.0
-    stabilization_kp: 825.0
-    stabilization_kd: 250.0
+    stabilization_kp: 530.08
+    stabilization_kd: 1644.15
     stabilization_lever: 0.05     # half the sole's width (0.10 m)
     gravity: 9.81
 

@@ -379,6 +379,8 @@ def build_parser():
     env.add_argument("--observer", action="store_true",
                      help="closed_loop backend: run the observer in the loop, as the graph does "
                           "(its estimate instead of phi_m for the local stabilizer and the MPC)")
+    env.add_argument("--observer-config", metavar="FILE",
+                     help="with --observer: this observer config instead of config/observer.yaml")
     env.add_argument("--out", metavar="DIR",
                      help="envelope.json, envelope.png, runs/ (default: runs/envelope-<time>)")
     env.add_argument("--domain", type=_domain_id, metavar="N",

@@ -145,6 +145,8 @@ def _run(ctx, name, mode, push):
             command += ["--lsik-config", ctx["args"].lsik_config]
         if getattr(ctx["args"], "observer", False):
             command += ["--observer"]
+        if getattr(ctx["args"], "observer_config", None):
+            command += ["--observer-config", ctx["args"].observer_config]
         done = subprocess.run(command, capture_output=True, text=True)
         with open(os.path.join(out, "closed_loop.err"), "w", encoding="utf-8") as stream:
             stream.write(done.stderr)
@@ -263,7 +265,10 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--seed: must be >= 0")
     if getattr(args, "observer", False) and args.backend != "closed_loop":
         raise EnvelopeError("--observer: only with --backend closed_loop (the graph runs its observer)")
-    for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config")):
+    if getattr(args, "observer_config", None) and not getattr(args, "observer", False):
+        raise EnvelopeError("--observer-config: only with --observer")
+    for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config"),
+                       ("--observer-config", "observer_config")):
         path = getattr(args, name, None)
         if not path:
             continue

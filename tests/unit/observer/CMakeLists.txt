@@ -33,7 +33,7 @@ gtest_discover_tests(observer_sim_test TEST_PREFIX "observer." PROPERTIES LABELS
 # integration/sim's 143) one estimate per sensor sample.
 if(TARGET lola_observer_node AND TARGET lola_test_support)
   add_executable(observer_node_test observer_node_test.cpp)
-  target_link_libraries(observer_node_test PRIVATE lola_bus lola_planner_core lola_test_support GTest::gtest
+  target_link_libraries(observer_node_test PRIVATE lola_bus lola_observer lola_planner_core lola_test_support GTest::gtest
                         GTest::gtest_main)
   target_compile_definitions(observer_node_test PRIVATE
     LOLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

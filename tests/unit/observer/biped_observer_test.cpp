@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "lola/config/config.hpp"
 #include "lola/model/robot_description.hpp"
+#include "lola/mpc_stabilizer/node_config.hpp"
 #include "lola/observer/node_config.hpp"
 #include "lola/observer/robot_parameters.hpp"
 
@@ -161,10 +163,11 @@ TEST(BipedObserver, ConfigFileAndTheRobotsMassProperties) {
   NodeConfig file;
   ASSERT_NO_THROW(config::load_file(LOLA_CONFIG_DIR "/observer.yaml", file));
   EXPECT_TRUE(file.algorithm.mass_properties_from_robot);
-  EXPECT_DOUBLE_EQ(file.algorithm.model.sagittal.stabilization_lever, 0.11);
-  EXPECT_DOUBLE_EQ(file.algorithm.model.lateral.stabilization_lever, 0.05);
-  // The file lists the defaults of the code.
-  EXPECT_EQ(config::to_yaml(file), config::to_yaml(NodeConfig{}));
+  // The file lists the defaults of the code, but for the model: the MPC's identified one
+  // (ItsModelIsTheMpcStabilizers).
+  NodeConfig defaults;
+  defaults.algorithm.model = file.algorithm.model;
+  EXPECT_EQ(config::to_yaml(file), config::to_yaml(defaults));
   const model::Robot robot =
       model::load_robot(LOLA_ROBOT_DIR "/lola.urdf", LOLA_ROBOT_DIR "/lola.yaml");
   const RobotMassProperties p = robot_mass_properties(robot);
@@ -178,6 +181,31 @@ TEST(BipedObserver, ConfigFileAndTheRobotsMassProperties) {
   EXPECT_NEAR(file.algorithm.model.sagittal.body_mass + 2 * file.algorithm.model.sagittal.foot_mass,
               p.total_mass, 1e-12);
   EXPECT_EQ(file.algorithm.model.lateral.body_inertia, p.inertia_lateral);
+}
+
+// The estimate is the initial state of the MPC's model (mpc_stabilizer's estimate_states: all),
+// so both run the same one: the identified contact and stabilization figures of
+// config/mpc_stabilizer.yaml. With the physical ones the observer's z sat 33 mm above the MPC
+// model's rest and its lateral z went to +31 mm after a push (components/observer/README.md).
+TEST(BipedObserver, ItsModelIsTheMpcStabilizers) {
+  NodeConfig observer;
+  ASSERT_NO_THROW(config::load_file(LOLA_CONFIG_DIR "/observer.yaml", observer));
+  mpc_stabilizer::NodeConfig mpc;
+  ASSERT_NO_THROW(config::load_file(LOLA_CONFIG_DIR "/mpc_stabilizer.yaml", mpc));
+  const std::pair<const mpc_stabilizer::ModelParameters*, const mpc_stabilizer::ModelParameters*> pairs[] = {
+      {&observer.algorithm.model.sagittal, &mpc.algorithm.sagittal},
+      {&observer.algorithm.model.lateral, &mpc.algorithm.lateral}};
+  for (const auto& [o, m] : pairs) {
+    SCOPED_TRACE(o == pairs[0].first ? "sagittal" : "lateral");
+    EXPECT_EQ(o->contact_stiffness, m->contact_stiffness);
+    EXPECT_EQ(o->contact_damping, m->contact_damping);
+    EXPECT_EQ(o->contact_rest_length, m->contact_rest_length);
+    EXPECT_EQ(o->contact_half_span, m->contact_half_span);
+    EXPECT_EQ(o->stabilization_kp, m->stabilization_kp);
+    EXPECT_EQ(o->stabilization_kd, m->stabilization_kd);
+    EXPECT_EQ(o->stabilization_lever, m->stabilization_lever);
+    EXPECT_EQ(o->gravity, m->gravity);
+  }
 }
 
 TEST(BipedObserver, BadConfigNamesFileLineAndKey) {

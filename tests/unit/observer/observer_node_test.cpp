@@ -12,7 +12,9 @@
 #include <string>
 
 #include "lola/bus/endpoints.hpp"
+#include "lola/config/config.hpp"
 #include "lola/model/robot_description.hpp"
+#include "lola/observer/node_config.hpp"
 #include "lola/pattern/message_translators.hpp"
 #include "lola/planner/planner.hpp"
 #include "lola/planner/robot_stance.hpp"
@@ -151,8 +153,13 @@ TEST(ObserverNode, OneEstimatePerSensorSampleOnTheBus) {
   EXPECT_TRUE(e.valid());
   EXPECT_NEAR(e.state_x()[1], 0.004, 1e-4);  // sagittal: the lean about world y (yaw 0)
   EXPECT_NEAR(e.state_y()[1], 0.0, 1e-4);
-  EXPECT_NEAR(e.state_x()[0], -robot.model.total_mass() * 9.81 / 6.0e5,
-              2e-4);  // z: the soles' compression
+  // z: the soles' compression under the weight, in the model of config/observer.yaml.
+  lola::observer::NodeConfig file;
+  lola::config::load_file(LOLA_SOURCE_DIR "/config/observer.yaml", file);
+  const auto& model = file.algorithm.model.sagittal;
+  EXPECT_NEAR(e.state_x()[0],
+              model.contact_rest_length - robot.model.total_mass() * model.gravity / (2.0 * model.contact_stiffness),
+              2e-4);
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j) {
       EXPECT_TRUE(std::isfinite(e.covariance_x()[5 * i + j]));
