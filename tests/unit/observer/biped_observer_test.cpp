@@ -192,9 +192,9 @@ TEST(BipedObserver, ItsModelIsTheMpcStabilizers) {
   ASSERT_NO_THROW(config::load_file(LOLA_CONFIG_DIR "/observer.yaml", observer));
   mpc_stabilizer::NodeConfig mpc;
   ASSERT_NO_THROW(config::load_file(LOLA_CONFIG_DIR "/mpc_stabilizer.yaml", mpc));
-  const std::pair<const mpc_stabilizer::ModelParameters*, const mpc_stabilizer::ModelParameters*> pairs[] = {
-      {&observer.algorithm.model.sagittal, &mpc.algorithm.sagittal},
-      {&observer.algorithm.model.lateral, &mpc.algorithm.lateral}};
+  const std::pair<const mpc_stabilizer::ModelParameters*, const mpc_stabilizer::ModelParameters*>
+      pairs[] = {{&observer.algorithm.model.sagittal, &mpc.algorithm.sagittal},
+                 {&observer.algorithm.model.lateral, &mpc.algorithm.lateral}};
   for (const auto& [o, m] : pairs) {
     SCOPED_TRACE(o == pairs[0].first ? "sagittal" : "lateral");
     EXPECT_EQ(o->contact_stiffness, m->contact_stiffness);

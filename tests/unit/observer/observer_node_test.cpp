@@ -158,7 +158,8 @@ TEST(ObserverNode, OneEstimatePerSensorSampleOnTheBus) {
   lola::config::load_file(LOLA_SOURCE_DIR "/config/observer.yaml", file);
   const auto& model = file.algorithm.model.sagittal;
   EXPECT_NEAR(e.state_x()[0],
-              model.contact_rest_length - robot.model.total_mass() * model.gravity / (2.0 * model.contact_stiffness),
+              model.contact_rest_length -
+                  robot.model.total_mass() * model.gravity / (2.0 * model.contact_stiffness),
               2e-4);
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j) {

@@ -11,7 +11,9 @@
 //
 // The scenario's stabilizer.mode runs the predictive stabilizer (lola_mpc) every 20 ms on the
 // hal's phi_m, its result applied from tick + L through the local_stabilizer_ik's
-// StabilizerModification, as the graph does (without the observer).
+// StabilizerModification, as the graph does. --observer runs the observer (lola_observer) as
+// its node does: its estimate replaces phi_m for both controllers and gives the MPC z, zdot
+// and d, as in the graph; without it the MPC starts from phi_m and its model's static z.
 // --identify F / --validate: the MPC's prediction model against this run's physics
 // (model_identification.hpp); --u-probes adds known CoM accelerations to check its input
 // response.
@@ -37,10 +39,10 @@
 #include "lola/local_stabilizer_ik/pattern_targets.hpp"
 #include "lola/local_stabilizer_ik/stabilizer_modification.hpp"
 #include "lola/local_stabilizer_ik/touchdown_detector.hpp"
-#include "lola/mpc_stabilizer/node_config.hpp"
-#include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
 #include "lola/model/inclination.hpp"
 #include "lola/model/robot_description.hpp"
+#include "lola/mpc_stabilizer/node_config.hpp"
+#include "lola/mpc_stabilizer/predictive_stabilizer.hpp"
 #include "lola/observer/node_config.hpp"
 #include "lola/observer/robot_parameters.hpp"
 #include "lola/pattern/message_translators.hpp"
@@ -297,14 +299,19 @@ int run(const Files& files) {
         observer_input.tick = k;
         observer_input.inclination = sensors.inclination;
         observer_input.inclination_rate = sensors.inclination_rate;
-        for (std::size_t f = 0; f < 2; ++f) observer_input.sole_force[f] = sensors.sole_wrench[f].force.z();
+        for (std::size_t f = 0; f < 2; ++f)
+          observer_input.sole_force[f] = sensors.sole_wrench[f].force.z();
         const pattern::WalkingPattern& now = plans.active();
         now.evaluate(now.time_of(k), observer_sample);
         observer_offsets = offsets_before;  // the modification of command tick k - 1
-        const observer::Estimate& e = observer->step(observer_input, observer_sample, observer_offsets);
-        const Eigen::Vector2d phi = model::inclination_of_lean(e.state[0][1], e.state[1][1], e.frame.yaw);
-        const Eigen::Vector2d rate = model::inclination_of_lean(e.state[0][3], e.state[1][3], e.frame.yaw);
-        if (e.valid && phi.allFinite() && rate.allFinite() && e.state[0].allFinite() && e.state[1].allFinite()) {
+        const observer::Estimate& e =
+            observer->step(observer_input, observer_sample, observer_offsets);
+        const Eigen::Vector2d phi =
+            model::inclination_of_lean(e.state[0][1], e.state[1][1], e.frame.yaw);
+        const Eigen::Vector2d rate =
+            model::inclination_of_lean(e.state[0][3], e.state[1][3], e.frame.yaw);
+        if (e.valid && phi.allFinite() && rate.allFinite() && e.state[0].allFinite() &&
+            e.state[1].allFinite()) {
           input.inclination = phi;
           input.inclination_rate = rate;
           estimate = &e;
@@ -315,7 +322,8 @@ int run(const Files& files) {
       if (rejected == 1) std::fprintf(stderr, "tick %llu: the hal rejects the sample: %s\n",
                                       static_cast<unsigned long long>(k), converter.reason());
     }
-    for (std::size_t f = 0; f < 2; ++f) offsets_before[f] = modification.foot_offset(static_cast<int>(f)).position;
+    for (std::size_t f = 0; f < 2; ++f)
+      offsets_before[f] = modification.foot_offset(static_cast<int>(f)).position;
     while (planner.next_extension() && *planner.next_extension() <= static_cast<planner::Tick>(k + lead)) {
       if (planner.replan(*planner.next_extension()).result != planner::PlanOutcome::Result::kNewPlan) break;
       publish();
@@ -512,7 +520,9 @@ int run(const Files& files) {
       }
       if (fz > 0.0) cop /= fz;
       // The observer's states (--observer; NaN without a valid estimate): [direction][state].
-      const auto est = [&](int d, int i) { return estimate ? estimate->state[static_cast<std::size_t>(d)][i] : NAN; };
+      const auto est = [&](int d, int i) {
+        return estimate ? estimate->state[static_cast<std::size_t>(d)][i] : NAN;
+      };
       std::snprintf(line, sizeof line,
                     "%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                     "%.5f,%.5f,%.5f,%.5f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,"
