@@ -192,6 +192,7 @@ PredictiveStabilizer::~PredictiveStabilizer() = default;
 void PredictiveStabilizer::reset() {
   previous_.valid = false;
   engaged_ = {false, false};
+  late_step_ = {0, 0};
 }
 
 void PredictiveStabilizer::update_engagement(const StabilizerInput& in, const TFrame& frame) {
@@ -488,7 +489,9 @@ void PredictiveStabilizer::solve_direction(Direction d) {
       H.parameter_min = -config_.max_step_offset;
       H.parameter_max = config_.max_step_inward;
     }
-    if (step->t_touchdown_s - t_apply < config_.freeze_before_touchdown_s) {
+    const double to_touchdown = step->t_touchdown_s - t_apply;
+    if (c.just_engaged[du] && to_touchdown < config_.engage.late_step_s) late_step_[du] = step->index + 1ULL;
+    if (to_touchdown < config_.freeze_before_touchdown_s || late_step_[du] == step->index + 1ULL) {
       const double frozen = same_step ? previous_.step_offset[di] : H.offset_start;
       H.parameter_min = H.parameter_max = frozen;
     }

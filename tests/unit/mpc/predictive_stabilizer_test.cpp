@@ -358,6 +358,50 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
   EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
 }
 
+// A step that engages within engage.late_step_s of its touchdown keeps where it is going (moved
+// in its last 0.1-0.2 s, the foot lands early, part way, and drags the robot); u still acts, and
+// the next step is modified as usual. With late_step_s 0 the same solve moves the step.
+TEST(PredictiveStabilizer, ALateEngagedStepKeepsWhereItIsGoing) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.engage.mode = "on_lean";
+  c.engage.together = true;
+  c.engage.late_step_s = 0.25;
+  ASSERT_LT(c.freeze_before_touchdown_s, 0.2);
+  const pattern::Footstep& step = s.first_step();
+  // Applied 0.2 s before the touchdown: within late_step_s, before the freeze.
+  const auto tick = static_cast<uint64_t>(std::lround((step.t_touchdown_s - 0.2) * 1000.0)) -
+                    static_cast<uint64_t>(c.apply_delay_ticks);
+  const double rate = 1.5 * c.engage.sagittal_lean_rad / c.engage.rate_time_s;
+  for (const double late : {0.25, 0.0}) {
+    SCOPED_TRACE(late > 0.0 ? "late_step_s 0.25" : "late_step_s 0");
+    c.engage.late_step_s = late;
+    PredictiveStabilizer stabilizer(c, s.masses);
+    const StabilizerResult calm = stabilizer.solve(leaning(tick - 20, 0.0, 0.0), s.plan);
+    ASSERT_TRUE(calm.has_step);
+    EXPECT_EQ(calm.step_offset, Eigen::Vector2d::Zero());
+    const StabilizerResult pushed = stabilizer.solve(leaning(tick, rate, 0.0), s.plan);
+    ASSERT_EQ(pushed.step_index, step.index);
+    EXPECT_GT(pushed.stats[0].iterations, 0) << "engaged";
+    if (late > 0.0) {
+      EXPECT_EQ(pushed.step_offset, Eigen::Vector2d::Zero()) << "the late step is left as it is";
+      const StabilizerResult next_solve = stabilizer.solve(leaning(tick + 20, rate, 0.0), s.plan);
+      EXPECT_EQ(next_solve.step_index, step.index);
+      EXPECT_EQ(next_solve.step_offset, Eigen::Vector2d::Zero()) << "and stays so";
+      // The following step, still engaged: modified.
+      const pattern::Footstep& following = s.plan.footsteps.at(1);
+      const StabilizerResult later =
+          stabilizer.solve(leaning(tick_in_swing(following, 0.1), rate, 0.0), s.plan);
+      ASSERT_TRUE(later.has_step);
+      EXPECT_EQ(later.step_index, following.index);
+      EXPECT_GT(later.step_offset.x(), 0.005) << "the next step answers the push";
+    } else {
+      EXPECT_GT(pushed.step_offset.x(), 0.005) << "without it the landing step is moved";
+    }
+  }
+}
+
 // Walking, the gait leans forward by itself (0.3 m/s: 0.7 deg on average, up to 1.8 deg, above
 // the in-place bound of 1.1 deg): engage.walking_sagittal_lean_rad is the bound then, so that
 // an undisturbed walk is left alone; a lean above it still engages.

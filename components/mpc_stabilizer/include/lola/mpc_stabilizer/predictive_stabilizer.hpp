@@ -101,6 +101,9 @@ struct EngageConfig {
   double rate_time_s = 0.1;  // lean = |phi + rate_time_s phidot| [s]
   double hold_s = 1.6;    // stays engaged this long after the lean was last above its lean_rad [s]
   bool together = false;  // a lean above its bound in one direction engages both
+  // A step that engages closer than this to its planned touchdown keeps where it is going [s]
+  // (0: off). Moved in its last ~0.1 s, the foot lands early, part way, and drags the robot.
+  double late_step_s = 0.0;
   template <class V>
   void visit(V& v) {
     v.choice("mode", mode, {"always", "on_lean"}, "when the mpc acts");
@@ -117,6 +120,8 @@ struct EngageConfig {
     v.field("hold_s", hold_s, "engaged after the lean was last above its lean_rad [s]",
             config::Range{0.0, 60.0});
     v.field("together", together, "a lean in one direction engages both");
+    v.field("late_step_s", late_step_s, "a step engaged this close to its touchdown is left as it is [s]",
+            config::Range{0.0, 2.0});
   }
 };
 
@@ -313,6 +318,8 @@ class PredictiveStabilizer {
   bool engage_on_lean_ = false;                    // engage.mode on_lean
   std::array<bool, 2> engaged_{false, false};      // per direction, at the last solve
   std::array<uint64_t, 2> lean_tick_{0, 0};        // per direction: the last tick above lean_rad
+  // Per direction: 1 + the index of a step engaged within late_step_s of its touchdown (0: none).
+  std::array<uint64_t, 2> late_step_{0, 0};
   std::unique_ptr<DirectionThread> worker_;  // parallel_directions; last: it uses the rest
 };
 
