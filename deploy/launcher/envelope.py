@@ -289,7 +289,8 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     ctx = {"args": args, "root": root, "bin_dir": bin_dir, "out": out, "domain": domain, "base": base,
            "seed": seed, "duration_s": last_push_tick * TICK_S + args.duration_s + args.after_push_s,
            "env": dict(os.environ, LOLA_COMPOSE_NO_BUILD="1", LOLA_BIN_DIR=bin_dir)}
-    print(f"[envelope] {args.gait}, backend {args.backend}, stabilizer {','.join(modes)}, directions "
+    observer = " with the observer" if getattr(args, "observer", False) else ""
+    print(f"[envelope] {args.gait}, backend {args.backend}{observer}, stabilizer {','.join(modes)}, directions "
           f"{','.join(f'{d:g}' for d in directions)} deg, seed {seed}; results in {scenario._display(out)}",
           flush=True)
 
@@ -339,6 +340,11 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     document = {
         "gait": args.gait, "backend": args.backend, "stabilizer_modes": modes, "directions_deg": directions,
         "seed": seed,
+        # closed_loop: what lola_closed_loop ran with (None: config/'s files; the graph reads config/)
+        "closed_loop": {"observer": bool(getattr(args, "observer", False)),
+                        "mpc_config": getattr(args, "mpc_config", None),
+                        "lsik_config": getattr(args, "lsik_config", None),
+                        "observer_config": getattr(args, "observer_config", None)},
         "push": {"duration_s": args.duration_s, "phase": args.phase, "link": "torso",
                  "start_s": push_start_s, "starts_s": push_starts_s, "steps": args.push_steps,
                  "horizontal": True},
