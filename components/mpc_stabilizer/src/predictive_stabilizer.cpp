@@ -490,7 +490,8 @@ void PredictiveStabilizer::solve_direction(Direction d) {
       H.parameter_max = config_.max_step_inward;
     }
     const double to_touchdown = step->t_touchdown_s - t_apply;
-    if (c.just_engaged[du] && to_touchdown < config_.engage.late_step_s) late_step_[du] = step->index + 1ULL;
+    if (c.just_engaged[du] && to_touchdown < config_.engage.late_step_s)
+      late_step_[du] = step->index + 1ULL;
     if (to_touchdown < config_.freeze_before_touchdown_s || late_step_[du] == step->index + 1ULL) {
       const double frozen = same_step ? previous_.step_offset[di] : H.offset_start;
       H.parameter_min = H.parameter_max = frozen;

@@ -120,7 +120,8 @@ struct EngageConfig {
     v.field("hold_s", hold_s, "engaged after the lean was last above its lean_rad [s]",
             config::Range{0.0, 60.0});
     v.field("together", together, "a lean in one direction engages both");
-    v.field("late_step_s", late_step_s, "a step engaged this close to its touchdown is left as it is [s]",
+    v.field("late_step_s", late_step_s,
+            "a step engaged this close to its touchdown is left as it is [s]",
             config::Range{0.0, 2.0});
   }
 };
