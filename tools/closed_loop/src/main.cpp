@@ -175,8 +175,8 @@ int run(const Files& files) {
   }
   observer::SensorInput observer_input;
   pattern::PatternSample observer_sample;
-  const std::array<Eigen::Vector3d, 2> kNoOffsets{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  std::array<Eigen::Vector3d, 2> observer_offsets = kNoOffsets, offsets_before = kNoOffsets;
+  // The executed foot offsets of the command tick before (the observer's input for sample k).
+  std::array<Eigen::Vector3d, 2> offsets_before{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   const observer::Estimate* estimate = nullptr;  // this tick's, if valid
   double solve_ms_max = 0.0, solve_ms_sum = 0.0;
   int solves = 0;
@@ -303,9 +303,9 @@ int run(const Files& files) {
           observer_input.sole_force[f] = sensors.sole_wrench[f].force.z();
         const pattern::WalkingPattern& now = plans.active();
         now.evaluate(now.time_of(k), observer_sample);
-        observer_offsets = offsets_before;  // the modification of command tick k - 1
+        // offsets_before: command tick k - 1's, as the node takes the newest before the sample.
         const observer::Estimate& e =
-            observer->step(observer_input, observer_sample, observer_offsets);
+            observer->step(observer_input, observer_sample, offsets_before);
         const Eigen::Vector2d phi =
             model::inclination_of_lean(e.state[0][1], e.state[1][1], e.frame.yaw);
         const Eigen::Vector2d rate =
