@@ -9,25 +9,25 @@ Without --observer the estimate columns stay empty (NaN).
 usage: closed_loop_observer_test.py LOLA_CLOSED_LOOP SCENARIO
 """
 import csv
-import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
+
+import closed_loop_run
 
 EST = ("est_z_sag", "est_z_lat", "est_zd_sag", "est_zd_lat", "est_d_sag", "est_d_lat")
 SETTLE_TICKS = 500
 
 
-def run(closed_loop, scenario, out, observer):
-    command = [closed_loop, "--scenario", scenario, "--out", out] + (["--observer"] if observer else [])
-    done = subprocess.run(command, capture_output=True, text=True, timeout=300)
-    if done.returncode not in (0, 4):
-        sys.exit(f"lola_closed_loop {' '.join(command[1:])} failed ({done.returncode}): {done.stderr[-2000:]}")
+def run(closed_loop, scenario, workdir, observer):
+    """The scenario as it is, with or without --observer: (metrics, CSV rows)."""
+    name = "observer" if observer else "raw"
+    out = os.path.join(workdir, f"{name}.csv")
+    _, metrics = closed_loop_run.run(closed_loop, scenario, lambda s: None, workdir, name,
+                                     ["--out", out] + (["--observer"] if observer else []))
     with open(out) as f:
-        rows = list(csv.DictReader(f))
-    return json.loads(done.stdout), rows
+        return metrics, list(csv.DictReader(f))
 
 
 def rms_error(rows, axis):
@@ -39,8 +39,8 @@ def main(argv):
     closed_loop, scenario = argv
     failures = []
     with tempfile.TemporaryDirectory() as d:
-        m_obs, with_obs = run(closed_loop, scenario, os.path.join(d, "observer.csv"), True)
-        m_raw, without = run(closed_loop, scenario, os.path.join(d, "raw.csv"), False)
+        m_obs, with_obs = run(closed_loop, scenario, d, True)
+        m_raw, without = run(closed_loop, scenario, d, False)
     incl = m_obs["max_abs_inclination_deg"]
     print(f"[ figures ] with --observer: fell {m_obs['fell']}, max inclination x {incl['x']:.2f} / "
           f"y {incl['y']:.2f} deg; without: fell {m_raw['fell']}")
