@@ -46,15 +46,15 @@ period_ticks: 20               # one solve per 20 ms
 foot_mass_link: l_foot         # m_f = mass of this link's subtree (foot and toe, the body the sole is fixed to: as local_stabilizer_ik's body_mass_ratio); M from the model
 estimate_stale_s: 0.005        # an older estimate: the hal's phi_m instead [s]
 lockstep_wait_s: 2.0            # lockstep: the longest wait for the estimate and modification of a solve's tick [s] (below local_stabilizer_ik's 3 s, which waits for this solve; a dead producer is unmatched within the 2 s participant lease)
-# The model of each direction (eq. (3)-(6)). Its masses come from the robot model (M,
-# foot_mass_link), not from here. The contact and stabilization figures are identified
+# The model of each direction (eq. (3)-(6)). Its masses and Theta come from the robot model
+# (M, foot_mass_link; Theta of everything but the feet about its CoM: 6.44 / 7.00 kg m^2 for
+# config/robot), not from here. The contact and stabilization figures are identified
 # against the simulator (effective values of the whole robot with its local stabilization,
 # not the sole's physical stiffness):
 #   build/bin/lola_closed_loop --scenario config/scenarios/identify_model.yaml --identify F
 # fits them (coordinate search in log space from the values here) and writes a full config
 # to F; `--validate` checks the prediction (ctest mpc.prediction_validation).
 sagittal:
-  body_inertia: 6.0            # Theta [kg m^2]
   contact_stiffness: 8349.89  # k_c [N/m]
   contact_damping: 13290.29      # d_c [N s/m]
   contact_rest_length: 0.0     # z_0 [m]
@@ -63,7 +63,6 @@ sagittal:
   stabilization_lever: 0.06067  # d_edge [m] (half the sole length: 0.11)
   gravity: 9.81
 lateral:
-  body_inertia: 6.0
   contact_stiffness: 25472.44
   contact_damping: 1386.83
   contact_rest_length: 0.0

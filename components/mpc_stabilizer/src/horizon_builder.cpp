@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "lola/model/kinematics.hpp"
+
 namespace lola::mpc_stabilizer {
 
 MassSplit mass_split(const model::Robot& robot, const std::string& foot_link) {
@@ -11,10 +13,52 @@ MassSplit mass_split(const model::Robot& robot, const std::string& foot_link) {
       MassSplit m;
       m.total = robot.model.total_mass();
       m.foot = robot.model.subtree_mass(static_cast<model::BodyIndex>(b));
+      m.inertia = upper_body_inertia(robot);
       return m;
     }
   }
   throw std::invalid_argument("foot_mass_link: no link '" + foot_link + "' in " + robot.model.source());
+}
+
+std::array<double, 2> upper_body_inertia(const model::Robot& robot) {
+  const model::Model& m = robot.model;
+  const model::RobotDescription& d = robot.description;
+  std::array<model::BodyIndex, 2> foot{};
+  for (model::Side side : model::kSides) {
+    const model::FrameIndex fts = d.fts_frames[side];
+    if (fts == model::kNoIndex)
+      throw std::invalid_argument("upper_body_inertia: no FTS frame in " + m.source());
+    foot[side] = m.frames()[static_cast<std::size_t>(fts)].body;
+  }
+  model::Data data(m);
+  const Eigen::Isometry3d base =
+      model::stance_base_pose(m, data, d.nominal_posture(), d.sole_frames[0], d.sole_frames[1]);
+  model::forward_kinematics(m, data, base, d.nominal_posture());
+  const auto in_foot = [&](int b) {
+    for (model::BodyIndex f : foot)
+      if (b >= f && b < m.bodies()[static_cast<std::size_t>(f)].subtree_end) return true;
+    return false;
+  };
+  const int n = static_cast<int>(m.bodies().size());
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (int b = 0; b < n; ++b) {
+    if (in_foot(b)) continue;
+    const double mb = m.bodies()[static_cast<std::size_t>(b)].inertia.mass;
+    mass += mb;
+    com += mb * data.body_coms[static_cast<std::size_t>(b)];
+  }
+  com /= mass;
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  for (int b = 0; b < n; ++b) {
+    if (in_foot(b)) continue;
+    const model::BodyInertia& bi = m.bodies()[static_cast<std::size_t>(b)].inertia;
+    const Eigen::Matrix3d R = data.body_poses[static_cast<std::size_t>(b)].rotation();
+    const Eigen::Vector3d r = data.body_coms[static_cast<std::size_t>(b)] - com;
+    inertia += R * bi.rotational * R.transpose() +
+               bi.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  }
+  return {inertia(1, 1), inertia(0, 0)};
 }
 
 ModelInputs model_inputs(const pattern::PatternSample& sample, const TFrame& frame, Direction d,

@@ -31,11 +31,14 @@ void quintic_blend(double t, double t_begin, double t_end, double& s, double& sd
   sdd = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x * x) / (T * T);
 }
 
-// The model's masses are the robot's (MassSplit), whatever the config's model sections say.
+// The model's masses and Theta are the robot's (MassSplit), whatever the config's model
+// sections say: the observer runs the same (one model, components/observer/README.md).
 PredictiveStabilizerConfig with_masses(PredictiveStabilizerConfig c, const MassSplit& m) {
-  for (ModelParameters* p : {&c.sagittal, &c.lateral}) {
+  for (Direction d : kDirections) {
+    ModelParameters* p = d == Direction::kSagittal ? &c.sagittal : &c.lateral;
     p->body_mass = m.body();
     p->foot_mass = m.foot;
+    p->body_inertia = m.inertia[static_cast<std::size_t>(d)];
   }
   return c;
 }

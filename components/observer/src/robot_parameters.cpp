@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "lola/model/kinematics.hpp"
+#include "lola/mpc_stabilizer/horizon_builder.hpp"
 
 namespace lola::observer {
 
@@ -19,35 +19,9 @@ RobotMassProperties robot_mass_properties(const model::Robot& robot) {
   }
   out.foot_mass = 0.5 * (m.subtree_mass(foot[0]) + m.subtree_mass(foot[1]));
 
-  model::Data data(m);
-  const Eigen::Isometry3d base =
-      model::stance_base_pose(m, data, d.nominal_posture(), d.sole_frames[0], d.sole_frames[1]);
-  model::forward_kinematics(m, data, base, d.nominal_posture());
-  const auto in_foot = [&](int b) {
-    for (model::BodyIndex f : foot)
-      if (b >= f && b < m.bodies()[static_cast<std::size_t>(f)].subtree_end) return true;
-    return false;
-  };
-  double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
-    if (in_foot(b)) continue;
-    const double mb = m.bodies()[static_cast<std::size_t>(b)].inertia.mass;
-    mass += mb;
-    com += mb * data.body_coms[static_cast<std::size_t>(b)];
-  }
-  com /= mass;
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-  for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
-    if (in_foot(b)) continue;
-    const model::BodyInertia& bi = m.bodies()[static_cast<std::size_t>(b)].inertia;
-    const Eigen::Matrix3d R = data.body_poses[static_cast<std::size_t>(b)].rotation();
-    const Eigen::Vector3d r = data.body_coms[static_cast<std::size_t>(b)] - com;
-    inertia += R * bi.rotational * R.transpose() +
-               bi.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-  }
-  out.inertia_sagittal = inertia(1, 1);
-  out.inertia_lateral = inertia(0, 0);
+  const std::array<double, 2> inertia = mpc_stabilizer::upper_body_inertia(robot);
+  out.inertia_sagittal = inertia[0];
+  out.inertia_lateral = inertia[1];
   return out;
 }
 

@@ -90,6 +90,26 @@ TEST(PredictiveStabilizer, ThePlanHasAStepToModify) {
   EXPECT_GT(s.first_step().t_touchdown_s, s.first_step().t_liftoff_s);
 }
 
+// The model's masses and Theta are the robot's whatever the config's sections say (the
+// issue: parameters derived from the robot model, not copied constants); the observer runs
+// the same ones (lola/observer/robot_parameters.hpp).
+TEST(PredictiveStabilizer, ItsModelsMassesAndInertiaAreTheRobots) {
+  SteppingInPlace s;
+  EXPECT_NEAR(s.masses.total, s.robot.model.total_mass(), 1e-12);
+  EXPECT_NEAR(s.masses.foot, 1.6, 1e-9);  // l_foot 1.4 + l_toe_segment 0.2
+  // Theta about y and x of everything but the feet at the nominal stance (README: 6.44 / 7.00).
+  EXPECT_NEAR(s.masses.inertia[0], 6.44, 0.01);
+  EXPECT_NEAR(s.masses.inertia[1], 7.00, 0.01);
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.sagittal.body_inertia = c.lateral.body_inertia = 1.0;
+  c.sagittal.body_mass = 5.0;
+  const PredictiveStabilizer stabilizer(c, s.masses);
+  EXPECT_EQ(stabilizer.config().sagittal.body_inertia, s.masses.inertia[0]);
+  EXPECT_EQ(stabilizer.config().lateral.body_inertia, s.masses.inertia[1]);
+  EXPECT_EQ(stabilizer.config().sagittal.body_mass, s.masses.body());
+  EXPECT_EQ(stabilizer.config().lateral.foot_mass, s.masses.foot);
+}
+
 TEST(PredictiveStabilizer, OffModifiesNothing) {
   const SteppingInPlace s;
   PredictiveStabilizer stabilizer = s.make("off");

@@ -177,6 +177,11 @@ TEST(BipedObserver, ConfigFileAndTheRobotsMassProperties) {
   EXPECT_NEAR(p.foot_mass, 1.6, 1e-9);  // l_foot 1.4 + l_toe_segment 0.2
   EXPECT_GT(p.inertia_sagittal, 1.0);
   EXPECT_GT(p.inertia_lateral, 1.0);
+  // The MPC's model has the same: its foot (foot_mass_link, l_foot) is the FTS frame's body.
+  const mpc_stabilizer::MassSplit mpc = mpc_stabilizer::mass_split(robot, "l_foot");
+  EXPECT_EQ(mpc.foot, p.foot_mass);
+  EXPECT_EQ(mpc.inertia[0], p.inertia_sagittal);
+  EXPECT_EQ(mpc.inertia[1], p.inertia_lateral);
   apply(p, file.algorithm.model);
   EXPECT_NEAR(file.algorithm.model.sagittal.body_mass + 2 * file.algorithm.model.sagittal.foot_mass,
               p.total_mass, 1e-12);

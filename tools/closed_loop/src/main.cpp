@@ -586,7 +586,7 @@ int run(const Files& files) {
       report("fitted", fitted.algorithm.sagittal, fitted.algorithm.lateral);
       std::ofstream out(files.identify);
       out << "# lola_closed_loop --identify: config/mpc_stabilizer.yaml with the prediction model fitted\n"
-          << "# against the simulator on " << files.scenario << " (body_mass, foot_mass: the robot's, for reference)\n"
+          << "# against the simulator on " << files.scenario << " (body_mass, foot_mass, body_inertia: the robot's, for reference)\n"
           << config::to_yaml(fitted);
       if (!out) throw std::runtime_error("cannot write " + files.identify);
       std::fprintf(stderr, "wrote %s\n", files.identify.c_str());

@@ -54,15 +54,25 @@ inline double direction_inclination(const Eigen::Vector2d& inclination, const TF
   return model::lean_along(inclination, frame.axis(d));
 }
 
-/// The model's masses (from the robot model: M total, m_f one foot).
+/// The model's mass properties (from the robot model: M total, m_f one foot, Theta).
 struct MassSplit {
   double total = 60.0;  // M [kg]
   double foot = 3.0;    // m_f [kg]
+  // Theta of the upper body m_b about its own CoM, per Direction: [about y (sagittal),
+  // about x (lateral)] [kg m^2].
+  std::array<double, 2> inertia{6.0, 6.0};
   double body() const { return total - 2.0 * foot; }
 };
-/// M = the robot's total mass, m_f = the subtree mass of link `foot_link`; throws
-/// std::invalid_argument naming an unknown link.
+/// M = the robot's total mass, m_f = the subtree mass of link `foot_link`, Theta =
+/// upper_body_inertia(robot); throws std::invalid_argument naming an unknown link.
 MassSplit mass_split(const model::Robot& robot, const std::string& foot_link);
+
+/// Theta of the upper body, [about y, about x] [kg m^2]: every body except the two feet (the
+/// subtrees of the bodies the force/torque sensor frames are on), each one's own inertia plus
+/// m r^2 about their common CoM, the robot at the stance pose of its nominal posture (yaw 0).
+/// The observer's model takes the same (lola/observer/robot_parameters.hpp). Throws
+/// std::invalid_argument if the robot has no FTS frames.
+std::array<double, 2> upper_body_inertia(const model::Robot& robot);
 
 /// The model inputs of direction d at one instant of the plan, the feet moved by
 /// `foot_offsets` (world, [left, right], constant: no velocity). Foot i of the model is
