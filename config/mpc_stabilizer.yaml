@@ -51,7 +51,7 @@ lockstep_wait_s: 2.0            # lockstep: the longest wait for the estimate an
 # config/robot), not from here. The contact and stabilization figures are identified
 # against the simulator (effective values of the whole robot with its local stabilization,
 # not the sole's physical stiffness):
-#   build/bin/lola_closed_loop --scenario config/scenarios/identify_model.yaml --identify F
+#   build/bin/lola_closed_loop --scenario config/scenarios/identify_model.yaml --no-observer --identify F
 # fits them (coordinate search in log space from the values here) and writes a full config
 # to F; `--validate` checks the prediction (ctest mpc.prediction_validation).
 sagittal:

@@ -1,5 +1,5 @@
 # Pushes the predictive stabilizer's model is identified and validated on
-# (`lola_closed_loop --scenario config/scenarios/identify_model.yaml --identify F | --validate`):
+# (`lola_closed_loop --scenario config/scenarios/identify_model.yaml --no-observer --identify F | --validate`):
 # stepping in place with local stabilization only, four 0.2 s pushes at the upper body that
 # the robot recovers from without the predictive stabilizer (forward, backward, left, right).
 description: "identification pushes: 8 N s forward, backward, left, right while stepping in place"

@@ -1,5 +1,5 @@
 # The prediction model's pushes while walking (`lola_closed_loop --scenario
-# config/scenarios/identify_model_walking.yaml --validate | --identify F`): walking forward at
+# config/scenarios/identify_model_walking.yaml --no-observer --validate | --identify F`): walking
 # 0.3 m/s with local stabilization only, four 0.2 s pushes at the upper body the robot
 # recovers from without the predictive stabilizer (forward, backward, left, right; smaller
 # than identify_model.yaml's: the walking envelope is smaller). The config's model, fitted

@@ -376,11 +376,16 @@ def build_parser():
     env.add_argument("--lsik-config", metavar="FILE",
                      help="closed_loop backend: this local_stabilizer_ik config instead of "
                           "config/local_stabilizer_ik.yaml")
-    env.add_argument("--observer", action="store_true",
-                     help="closed_loop backend: run the observer in the loop, as the graph does "
-                          "(its estimate instead of phi_m for the local stabilizer and the MPC)")
+    observer = env.add_mutually_exclusive_group()
+    observer.add_argument("--observer", dest="observer", action="store_true", default=True,
+                          help="closed_loop backend: run the observer in the loop, as the graph does "
+                               "(the default: its estimate instead of phi_m for the local stabilizer "
+                               "and the MPC)")
+    observer.add_argument("--no-observer", dest="observer", action="store_false",
+                          help="closed_loop backend: no observer, phi_m for both controllers "
+                               "(every closed-loop figure before the observer was the default)")
     env.add_argument("--observer-config", metavar="FILE",
-                     help="with --observer: this observer config instead of config/observer.yaml")
+                     help="closed_loop backend: this observer config instead of config/observer.yaml")
     env.add_argument("--out", metavar="DIR",
                      help="envelope.json, envelope.png, runs/ (default: runs/envelope-<time>)")
     env.add_argument("--domain", type=_domain_id, metavar="N",

@@ -143,8 +143,8 @@ def _run(ctx, name, mode, push):
             command += ["--mpc-config", ctx["args"].mpc_config]
         if getattr(ctx["args"], "lsik_config", None):
             command += ["--lsik-config", ctx["args"].lsik_config]
-        if getattr(ctx["args"], "observer", False):
-            command += ["--observer"]
+        if not getattr(ctx["args"], "observer", True):
+            command += ["--no-observer"]
         if getattr(ctx["args"], "observer_config", None):
             command += ["--observer-config", ctx["args"].observer_config]
         done = subprocess.run(command, capture_output=True, text=True)
@@ -263,10 +263,10 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         raise EnvelopeError("--push-steps: must be in 1..10")
     if getattr(args, "seed", None) is not None and args.seed < 0:
         raise EnvelopeError("--seed: must be >= 0")
-    if getattr(args, "observer", False) and args.backend != "closed_loop":
-        raise EnvelopeError("--observer: only with --backend closed_loop (the graph runs its observer)")
-    if getattr(args, "observer_config", None) and not getattr(args, "observer", False):
-        raise EnvelopeError("--observer-config: only with --observer")
+    if not getattr(args, "observer", True) and args.backend != "closed_loop":
+        raise EnvelopeError("--no-observer: only with --backend closed_loop (the graph runs its observer)")
+    if getattr(args, "observer_config", None) and not getattr(args, "observer", True):
+        raise EnvelopeError("--observer-config: not with --no-observer")
     for flag, name in (("--mpc-config", "mpc_config"), ("--lsik-config", "lsik_config"),
                        ("--observer-config", "observer_config")):
         path = getattr(args, name, None)
@@ -289,7 +289,7 @@ def run(args, *, root, bin_dir, runs_dir, domain):
     ctx = {"args": args, "root": root, "bin_dir": bin_dir, "out": out, "domain": domain, "base": base,
            "seed": seed, "duration_s": last_push_tick * TICK_S + args.duration_s + args.after_push_s,
            "env": dict(os.environ, LOLA_COMPOSE_NO_BUILD="1", LOLA_BIN_DIR=bin_dir)}
-    observer = " with the observer" if getattr(args, "observer", False) else ""
+    observer = " without the observer" if not getattr(args, "observer", True) else ""
     print(f"[envelope] {args.gait}, backend {args.backend}{observer}, stabilizer {','.join(modes)}, directions "
           f"{','.join(f'{d:g}' for d in directions)} deg, seed {seed}; results in {scenario._display(out)}",
           flush=True)
@@ -341,7 +341,7 @@ def run(args, *, root, bin_dir, runs_dir, domain):
         "gait": args.gait, "backend": args.backend, "stabilizer_modes": modes, "directions_deg": directions,
         "seed": seed,
         # closed_loop: what lola_closed_loop ran with (None: config/'s files; the graph reads config/)
-        "closed_loop": {"observer": bool(getattr(args, "observer", False)),
+        "closed_loop": {"observer": bool(getattr(args, "observer", True)),
                         "mpc_config": getattr(args, "mpc_config", None),
                         "lsik_config": getattr(args, "lsik_config", None),
                         "observer_config": getattr(args, "observer_config", None)},

@@ -1,9 +1,11 @@
 # The MPC's prediction model against the simulator (issue "Predictive stabilization"): over
 # 0.8 s after each of four pushes while stepping in place, the predicted inclination's RMS
 # error stays below 25 % of the excursion in the pushed direction (lola_closed_loop
-# --validate: the real physics and controllers in one process, deterministic).
+# --validate: the real physics and controllers in one process, deterministic). On phi_m
+# (--no-observer), as the model is identified: the robot with its local stabilization on the
+# sensor (with the observer's estimate the worst window is 0.252; mpc_stabilizer README).
 add_test(NAME mpc.prediction_validation
-         COMMAND lola_closed_loop --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/identify_model.yaml --validate)
+         COMMAND lola_closed_loop --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/identify_model.yaml --validate --no-observer)
 set_tests_properties(mpc.prediction_validation PROPERTIES LABELS integration TIMEOUT 180)
 
 # The paper's Fig. 4 through `deploy/compose run` (push_in_place.yaml on the whole bus graph,
@@ -22,7 +24,7 @@ gtest_discover_tests(fig4_test PROPERTIES LABELS integration TIMEOUT 600 RUN_SER
 # --identify writes a config the loader takes: every fitted figure inside its range (on the
 # walking pushes the fit once wrote a 10.9 m lever, out of [0, 1]); then a run with it.
 add_test(NAME mpc.identification_writes_a_loadable_config
-         COMMAND sh -c "\"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/identify_model_walking.yaml\" --identify \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null && \"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/stand.yaml\" --mpc-config \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null")
+         COMMAND sh -c "\"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/identify_model_walking.yaml\" --identify \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" --no-observer > /dev/null && \"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/stand.yaml\" --mpc-config \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null")
 set_tests_properties(mpc.identification_writes_a_loadable_config PROPERTIES LABELS integration TIMEOUT 180)
 
 # The paper's Fig. 7 ordering for one push (config/scenarios/fig7_push.yaml): max inclination
@@ -39,7 +41,7 @@ add_test(NAME mpc.walks_with_the_stabilizer
                  $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/walk_forward.yaml)
 set_tests_properties(mpc.walks_with_the_stabilizer PROPERTIES LABELS integration TIMEOUT 300)
 
-# lola_closed_loop --observer (the observer in the one-process loop, as in the graph):
+# lola_closed_loop runs the observer (the default, as in the graph; --no-observer: phi_m):
 # push_in_place with mpc, no fall, a finite estimate in every row after 0.5 s, the inclination
 # used closer to the truth than phi_m without it (two runs, ~8 s).
 add_test(NAME mpc.closed_loop_runs_the_observer

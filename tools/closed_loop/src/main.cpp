@@ -9,11 +9,14 @@
 //
 //   lola_closed_loop --scenario config/scenarios/step_in_place.yaml [--out log.csv]
 //
-// The scenario's stabilizer.mode runs the predictive stabilizer (lola_mpc) every 20 ms on the
-// hal's phi_m, its result applied from tick + L through the local_stabilizer_ik's
-// StabilizerModification, as the graph does. --observer runs the observer (lola_observer) as
-// its node does: its estimate replaces phi_m for both controllers and gives the MPC z, zdot
-// and d, as in the graph; without it the MPC starts from phi_m and its model's static z.
+// The scenario's stabilizer.mode runs the predictive stabilizer (lola_mpc) every 20 ms, its
+// result applied from tick + L through the local_stabilizer_ik's StabilizerModification, as
+// the graph does. The observer (lola_observer) runs as its node does: its estimate is the
+// inclination both controllers use and gives the MPC z, zdot and d, as in the graph.
+// --no-observer leaves it out: both controllers use the hal's phi_m and the MPC starts from
+// its model's static z (the identification's runs: the robot with its local stabilization
+// on the sensor itself, whatever estimator runs on it; before the observer was the default,
+// every closed-loop run).
 // --identify F / --validate: the MPC's prediction model against this run's physics
 // (model_identification.hpp); --u-probes adds known CoM accelerations to check its input
 // response.
@@ -75,7 +78,9 @@ struct Files {
   std::string lsik = LOLA_SOURCE_DIR "/config/local_stabilizer_ik.yaml";
   std::string mpc = LOLA_SOURCE_DIR "/config/mpc_stabilizer.yaml";
   std::string observer_config = LOLA_SOURCE_DIR "/config/observer.yaml";
-  bool observer = false;  // the observer's estimate instead of phi_m, as in the graph
+  bool observer = true;  // the observer's estimate instead of phi_m, as in the graph
+  bool observer_flag = false;  // --observer given (the default, kept for explicit commands)
+  bool no_observer = false;    // --no-observer: phi_m for both controllers
   std::string identify;  // fit the prediction model, write the mpc config here
   bool validate = false;   // check the prediction against the truth after each push
   std::string u_probes;    // "T:UX:UY:D;...": known CoM acceleration modifications (identification)
@@ -162,7 +167,7 @@ int run(const Files& files) {
   mpc_stabilizer::StabilizerInput mpc_input;
   local_stabilizer_ik::StabilizerCommand mpc_command;
 
-  // --observer: the observer as its node runs it (components/observer/src/node.cpp): each
+  // The observer (unless --no-observer) as its node runs it (components/observer/src/node.cpp): each
   // sample with the plan at its tick and the executed foot offsets of the tick before; its
   // valid estimate replaces phi_m for the local stabilizer and starts the MPC (z, zdot, d).
   std::optional<observer::BipedObserver> observer;
@@ -519,7 +524,7 @@ int run(const Files& files) {
         fz += n;
       }
       if (fz > 0.0) cop /= fz;
-      // The observer's states (--observer; NaN without a valid estimate): [direction][state].
+      // The observer's states (NaN with --no-observer or without a valid estimate): [direction][state].
       const auto est = [&](int d, int i) {
         return estimate ? estimate->state[static_cast<std::size_t>(d)][i] : NAN;
       };
@@ -612,8 +617,9 @@ int main(int argc, char** argv) {
   cli.add("--planner-config", "FILE", "planner config (planner section)", &files.planner);
   cli.add("--lsik-config", "FILE", "local_stabilizer_ik config", &files.lsik);
   cli.add("--mpc-config", "FILE", "mpc_stabilizer config", &files.mpc);
-  cli.add_switch("--observer", "run the observer: its estimate replaces phi_m for the local stabilizer and the MPC (z, zdot, d too), as in the process graph", &files.observer);
-  cli.add("--observer-config", "FILE", "observer config (with --observer)", &files.observer_config);
+  cli.add_switch("--observer", "run the observer (the default): its estimate replaces phi_m for the local stabilizer and the MPC (z, zdot, d too), as in the process graph", &files.observer_flag);
+  cli.add_switch("--no-observer", "no observer: the hal's phi_m for the local stabilizer and the MPC, the model's static z (the identification's runs)", &files.no_observer);
+  cli.add("--observer-config", "FILE", "observer config", &files.observer_config);
   cli.add("--identify", "FILE", "fit the MPC's prediction model to the run (pushes, stabilizer off); write the mpc config", &files.identify);
   cli.add("--u-probes", "LIST", "T_S:UX:UY:DURATION_S;... known CoM acceleration modifications [m/s^2] (T frame) with a prediction window each", &files.u_probes);
   cli.add_switch("--validate", "check the MPC's prediction against the truth after each push (exit 4 if above 25 % of the excursion)", &files.validate);
@@ -631,6 +637,15 @@ int main(int argc, char** argv) {
       break;
   }
   cli.apply();
+  if (files.observer_flag && files.no_observer) {
+    std::fprintf(stderr, "lola_closed_loop: --observer and --no-observer together\n");
+    return 2;
+  }
+  if (files.no_observer && files.observer_config != Files{}.observer_config) {
+    std::fprintf(stderr, "lola_closed_loop: --observer-config with --no-observer\n");
+    return 2;
+  }
+  files.observer = !files.no_observer;
   if (files.scenario.empty()) {
     std::fprintf(stderr, "lola_closed_loop: --scenario FILE is required\n");
     return 2;
