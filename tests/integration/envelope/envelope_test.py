@@ -55,6 +55,12 @@ def main(argv):
     if args.domain is not None:
         command += ["--domain", str(args.domain)]
     env = dict(os.environ, LOLA_COMPOSE_NO_BUILD="1")
+    # The graph always runs its observer: --no-observer there is refused before any run.
+    refused = subprocess.run([os.path.join(ROOT, "deploy", "compose"), "envelope", "--backend", "graph",
+                              "--no-observer", "--out", os.path.join(out, "refused")],
+                             env=env, capture_output=True, text=True, timeout=60)
+    check(refused.returncode != 0 and "--no-observer" in refused.stderr,
+          f"--backend graph --no-observer: exit {refused.returncode}, {refused.stderr[-300:]!r}")
     started = time.monotonic()
     done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
     print(done.stdout)
@@ -69,6 +75,7 @@ def main(argv):
         check(key in d, f"envelope.json has no '{key}'")
     check(d["backend"] == args.backend and d["stabilizer_modes"] == ["off"], "backend or modes")
     check(d.get("seed") == SEED, f"seed {d.get('seed')}")
+    check(d.get("closed_loop", {}).get("observer") is True, f"closed_loop {d.get('closed_loop')}: the observer runs by default")
     check(d["directions_deg"] == DIRECTIONS, f"directions {d['directions_deg']}")
     check(d["push"]["duration_s"] == DURATION_S and d["tolerance_Ns"] == TOLERANCE_NS, "push or tolerance")
     t = d["timing"]

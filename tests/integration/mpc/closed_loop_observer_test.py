@@ -5,13 +5,15 @@ it is and once with --no-observer (deterministic): with the observer the robot d
 every row after the first 0.5 s carries a finite estimate (z, zdot, d of both directions), and
 the inclination the controllers used is closer to the truth than the hal's phi_m of the run
 without it (RMS over the run, per axis). With --no-observer the estimate columns stay empty
-(NaN).
+(NaN). --observer with --no-observer, or --observer-config with --no-observer, is refused
+(exit 2, naming the flags).
 
 usage: closed_loop_observer_test.py LOLA_CLOSED_LOOP SCENARIO
 """
 import csv
 import math
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -52,6 +54,11 @@ def main(argv):
         failures.append(f"with the observer {len(missing)} rows without a finite estimate, the first at tick {missing[0]}")
     if any(math.isfinite(float(r[c])) for r in without for c in EST):
         failures.append("with --no-observer a row carries an estimate")
+    for flags, named in ((["--observer", "--no-observer"], "--observer and --no-observer"),
+                         (["--no-observer", "--observer-config", scenario], "--observer-config with --no-observer")):
+        done = subprocess.run([closed_loop, "--scenario", scenario] + flags, capture_output=True, text=True)
+        if done.returncode != 2 or named not in done.stderr:
+            failures.append(f"{' '.join(flags)}: exit {done.returncode}, stderr {done.stderr[-300:]!r}")
     for axis in ("x", "y"):
         used, raw = rms_error(with_obs, axis), rms_error(without, axis)
         print(f"[ figures ] inclination about {axis}: RMS error {math.degrees(used):.4f} deg used with the "
