@@ -78,7 +78,7 @@ struct Files {
   std::string lsik = LOLA_SOURCE_DIR "/config/local_stabilizer_ik.yaml";
   std::string mpc = LOLA_SOURCE_DIR "/config/mpc_stabilizer.yaml";
   std::string observer_config = LOLA_SOURCE_DIR "/config/observer.yaml";
-  bool observer = true;  // the observer's estimate instead of phi_m, as in the graph
+  bool observer = true;        // the observer's estimate instead of phi_m, as in the graph
   bool observer_flag = false;  // --observer given (the default, kept for explicit commands)
   bool no_observer = false;    // --no-observer: phi_m for both controllers
   std::string identify;  // fit the prediction model, write the mpc config here
@@ -167,8 +167,8 @@ int run(const Files& files) {
   mpc_stabilizer::StabilizerInput mpc_input;
   local_stabilizer_ik::StabilizerCommand mpc_command;
 
-  // The observer (unless --no-observer) as its node runs it (components/observer/src/node.cpp): each
-  // sample with the plan at its tick and the executed foot offsets of the tick before; its
+  // The observer (unless --no-observer) as its node runs it (components/observer/src/node.cpp):
+  // each sample with the plan at its tick and the executed foot offsets of the tick before; its
   // valid estimate replaces phi_m for the local stabilizer and starts the MPC (z, zdot, d).
   std::optional<observer::BipedObserver> observer;
   if (files.observer) {
@@ -524,7 +524,8 @@ int run(const Files& files) {
         fz += n;
       }
       if (fz > 0.0) cop /= fz;
-      // The observer's states (NaN with --no-observer or without a valid estimate): [direction][state].
+      // The observer's states (NaN with --no-observer or without a valid estimate):
+      // [direction][state].
       const auto est = [&](int d, int i) {
         return estimate ? estimate->state[static_cast<std::size_t>(d)][i] : NAN;
       };
@@ -590,8 +591,10 @@ int run(const Files& files) {
       fitted.algorithm.lateral = identification.fit(1, lat);
       report("fitted", fitted.algorithm.sagittal, fitted.algorithm.lateral);
       std::ofstream out(files.identify);
-      out << "# lola_closed_loop --identify: config/mpc_stabilizer.yaml with the prediction model fitted\n"
-          << "# against the simulator on " << files.scenario << " (body_mass, foot_mass, body_inertia: the robot's, for reference)\n"
+      out << "# lola_closed_loop --identify: config/mpc_stabilizer.yaml with the prediction model "
+             "fitted\n"
+          << "# against the simulator on " << files.scenario
+          << " (body_mass, foot_mass, body_inertia: the robot's, for reference)\n"
           << config::to_yaml(fitted);
       if (!out) throw std::runtime_error("cannot write " + files.identify);
       std::fprintf(stderr, "wrote %s\n", files.identify.c_str());
@@ -617,8 +620,14 @@ int main(int argc, char** argv) {
   cli.add("--planner-config", "FILE", "planner config (planner section)", &files.planner);
   cli.add("--lsik-config", "FILE", "local_stabilizer_ik config", &files.lsik);
   cli.add("--mpc-config", "FILE", "mpc_stabilizer config", &files.mpc);
-  cli.add_switch("--observer", "run the observer (the default): its estimate replaces phi_m for the local stabilizer and the MPC (z, zdot, d too), as in the process graph", &files.observer_flag);
-  cli.add_switch("--no-observer", "no observer: the hal's phi_m for the local stabilizer and the MPC, the model's static z (the identification's runs)", &files.no_observer);
+  cli.add_switch("--observer",
+                 "run the observer (the default): its estimate replaces phi_m for the local "
+                 "stabilizer and the MPC (z, zdot, d too), as in the process graph",
+                 &files.observer_flag);
+  cli.add_switch("--no-observer",
+                 "no observer: the hal's phi_m for the local stabilizer and the MPC, the model's "
+                 "static z (the identification's runs)",
+                 &files.no_observer);
   cli.add("--observer-config", "FILE", "observer config", &files.observer_config);
   cli.add("--identify", "FILE", "fit the MPC's prediction model to the run (pushes, stabilizer off); write the mpc config", &files.identify);
   cli.add("--u-probes", "LIST", "T_S:UX:UY:DURATION_S;... known CoM acceleration modifications [m/s^2] (T frame) with a prediction window each", &files.u_probes);
