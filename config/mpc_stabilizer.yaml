@@ -33,6 +33,7 @@ engage:                        # when the mpc acts at all, per direction (README
   rate_time_s: 0.1             # [s]
   hold_s: 1.6                  # engaged this long after the lean was last above its lean_rad [s] (two steps)
   together: true               # a lean above its bound in one direction engages both
+  return_omega: 2.0            # disengaged, the CoM modification an engagement left returns to the plan (u = -w^2 dx - 2 w dxdot) [rad/s] (README "The CoM offset kept its rate": with 0 it drifted and the robot fell 3-7 s after a recovered push)
   late_step_s: 0.2             # a step that engages closer than this to its planned touchdown keeps where it is going [s] (README "The estimate's z": moved then, the landing foot dragged the robot; walking 180 deg 14.8 -> 26.3 N s)
 nominal_gait:                  # the cost's reference: the model's prediction of the undisturbed gait from its learned state at this phase of the step (nominal_gait.hpp; README "The nominal gait as the cost's reference": no gain, so off)
   directions: none             # none | sagittal | lateral | both

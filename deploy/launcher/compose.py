@@ -368,8 +368,9 @@ def build_parser():
                      help="the scenarios' stabilizer.horizon_s (default 0.8)")
     env.add_argument("--start-force-N", type=float, default=None, metavar="F",
                      help="first force tried (default: half the LIPM bound's)")
-    env.add_argument("--after-push-s", type=float, default=3.0, metavar="S",
-                     help="simulated time after the push's end (default 3 s)")
+    env.add_argument("--after-push-s", type=float, default=8.0, metavar="S",
+                     help="simulated time after the push's end (default 8 s: with 3 s, falls "
+                          "3.5-7 s after a push counted as survived)")
     env.add_argument("--mpc-config", metavar="FILE",
                      help="closed_loop backend: this mpc_stabilizer config instead of "
                           "config/mpc_stabilizer.yaml (e.g. another heuristic_gain)")

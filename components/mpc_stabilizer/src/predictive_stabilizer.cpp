@@ -392,11 +392,15 @@ bool PredictiveStabilizer::plan_walks(const pattern::WalkingPattern& plan, const
   return false;
 }
 
+double PredictiveStabilizer::u_max_of(Direction d) const {
+  return d == Direction::kLateral && config_.lateral_u_max >= 0.0
+             ? std::min(config_.lateral_u_max, config_.solver.u_max)
+             : config_.solver.u_max;
+}
+
 double PredictiveStabilizer::u_gate(Direction d, double phi, double phid) const {
   const UGateConfig& g = config_.u_gate;
-  const double bound = d == Direction::kLateral && config_.lateral_u_max >= 0.0
-                           ? std::min(config_.lateral_u_max, config_.solver.u_max)
-                           : config_.solver.u_max;
+  const double bound = u_max_of(d);
   const bool gated = u_gate_mode_ == UGateMode::kAlways || (u_gate_mode_ == UGateMode::kWalking && context_.walking);
   if (!gated) return bound;
   const double lean = std::abs(phi + g.rate_time_s * phid);
@@ -518,11 +522,21 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     r.step_offset[di] = step && !predict_only_ ? H.offset_start : 0.0;
     return;
   }
-  // Not engaged (engage.mode on_lean, no push yet): no output; a moved foot lands where it
-  // is going.
+  // Not engaged (engage.mode on_lean, no push yet, or hold_s after the last one): nothing is
+  // optimized and a moved foot lands where it is going. The CoM modification an engagement
+  // left (H.initial's dx_b, dxdot_b: what the local stabilizer executes) returns to the plan.
   const bool just_engaged = c.just_engaged[du];
   if (mode_ == StabilizerMode::kMpc && !c.engaged[du]) {
-    std::fill(u.begin(), u.end(), 0.0);
+    const double w = config_.engage.return_omega;
+    H.u_max = u_max_of(d);
+    const double bound = solver.u_bound(H);
+    double offset = H.initial[4], rate = H.initial[5];
+    for (int k = 0; k < n; ++k) {
+      const double uk = w > 0.0 ? std::clamp(-w * w * offset - 2.0 * w * rate, -bound, bound) : 0.0;
+      u[static_cast<std::size_t>(k)] = uk;
+      offset += h * rate;
+      rate += h * uk;
+    }
     r.stats[du] = SolveStats{};
     r.stats[du].initial_cost = r.stats[du].final_cost = solver.cost(H, u.data(), H.offset_start);
     r.step_offset[di] = step ? H.offset_start : 0.0;

@@ -85,7 +85,7 @@ def main(argv):
     check(len(starts) == args.push_steps and starts[0] == t["push_start_s"], f"push starts {starts}")
     check(all(abs(b - a - 2 * t["step_time_s"]) < 1e-9 for a, b in zip(starts, starts[1:])), "two steps apart")
     check(d["push"]["starts_s"] == starts and d["push"]["steps"] == args.push_steps, "push steps")
-    check(t["run_duration_s"] <= starts[-1] + DURATION_S + 3.5, "runs longer than the last push + 3 s")
+    check(t["run_duration_s"] <= starts[-1] + DURATION_S + 8.5, "runs longer than the last push + 8 s")
     check(os.path.exists(os.path.join(out, "envelope.png")), "no envelope.png")
     check(len(d["results"]) == len(DIRECTIONS), f"{len(d['results'])} results")
     for r in d["results"]:

@@ -340,6 +340,7 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
   c.mode = "mpc";
   c.engage.mode = "on_lean";
   c.engage.hold_s = 1.6;
+  c.engage.return_omega = 0.0;  // the return of a left CoM offset: its own test below
   auto silent = [](const StabilizerResult& r, int d) {
     const auto du = static_cast<std::size_t>(d);
     return r.step_offset[d] == 0.0 && r.stats[du].iterations == 0 &&
@@ -376,6 +377,49 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
       << "always on, the planned gait alone is answered (what on_lean is for)";
   c.engage.mode = "sometimes";
   EXPECT_THROW(PredictiveStabilizer(c, s.masses), std::invalid_argument);
+}
+
+// Disengaged, the CoM modification an engagement left returns to the plan (engage.return_omega):
+// u opposes the executed offset and rate within u's bound, nothing is optimized, no step is
+// moved, and the offset integrated over the horizon shrinks. A direction without an offset
+// gets u = 0; with return_omega 0 u stays 0 and the offset keeps its rate (the drift that made
+// push_in_place fall 7 s after its forward push).
+TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.engage.mode = "on_lean";
+  c.engage.return_omega = 2.0;
+  StabilizerInput in = leaning(s.tick_in_swing(0.1), 0.0, 0.0);  // calm: not engaged
+  in.com_offset = Eigen::Vector2d(0.0, -0.03);                     // 3 cm right of the plan
+  in.com_velocity_offset = Eigen::Vector2d(0.0, -0.007);          // and moving away
+  PredictiveStabilizer stabilizer(c, s.masses);
+  const StabilizerResult r = stabilizer.solve(in, s.plan);
+  ASSERT_TRUE(r.has_step);
+  EXPECT_EQ(r.stats[0].iterations + r.stats[1].iterations, 0) << "nothing is optimized";
+  EXPECT_EQ(r.step_offset.x(), 0.0);
+  EXPECT_EQ(r.step_offset.y(), 0.0);
+  EXPECT_TRUE(std::all_of(r.u[0].begin(), r.u[0].end(), [](double v) { return v == 0.0; }))
+      << "no sagittal offset: no sagittal u";
+  const std::vector<double>& u = r.u[1];
+  ASSERT_FALSE(u.empty());
+  EXPECT_GT(u.front(), 0.0) << "u pulls the CoM back to the left";
+  for (double v : u) EXPECT_LE(std::abs(v), c.solver.u_max + 1e-12);
+  // The lateral axis of the heading-0 T frame is world y: offset and rate in body-point units.
+  const double ratio = s.masses.body() / s.masses.total;
+  double offset = in.com_offset.y() / ratio, rate = in.com_velocity_offset.y() / ratio;
+  const double start = std::abs(offset);
+  for (double v : u) {
+    offset += r.u_step_s * rate;
+    rate += r.u_step_s * v;
+  }
+  EXPECT_LT(std::abs(offset), 0.7 * start) << "back towards the plan within the horizon";
+
+  c.engage.return_omega = 0.0;
+  PredictiveStabilizer still(c, s.masses);
+  const StabilizerResult kept = still.solve(in, s.plan);
+  EXPECT_TRUE(std::all_of(kept.u[1].begin(), kept.u[1].end(), [](double v) { return v == 0.0; }))
+      << "return_omega 0: u = 0";
 }
 
 // A step that engages within engage.late_step_s of its touchdown keeps where it is going (moved

@@ -104,6 +104,12 @@ struct EngageConfig {
   // A step that engages closer than this to its planned touchdown keeps where it is going [s]
   // (0: off). Moved in its last ~0.1 s, the foot lands early, part way, and drags the robot.
   double late_step_s = 0.0;
+  // Disengaged, the CoM modification the local stabilizer still executes (the offset and rate
+  // the last engagement left) returns to the plan: u = -w^2 dx_b - 2 w dxdot_b within u's
+  // bound, a critically damped double integrator [rad/s]. 0: u = 0, so the offset keeps its
+  // rate: a push's recovery that disengaged at 7 mm/s drifted the CoM 4.7 cm off the plan in
+  // 3.5 s and the robot fell 7 s after the push.
+  double return_omega = 0.0;
   template <class V>
   void visit(V& v) {
     v.choice("mode", mode, {"always", "on_lean"}, "when the mpc acts");
@@ -123,6 +129,9 @@ struct EngageConfig {
     v.field("late_step_s", late_step_s,
             "a step engaged this close to its touchdown is left as it is [s]",
             config::Range{0.0, 2.0});
+    v.field("return_omega", return_omega,
+            "disengaged, the CoM modification returns to the plan at this rate [rad/s], 0: not",
+            config::Range{0.0, 50.0});
   }
 };
 
@@ -292,6 +301,8 @@ class PredictiveStabilizer {
                          double stride_m);
   // This solve's bound of u (Horizon::u_max; < 0: the config's) from one direction's lean.
   double u_gate(Direction d, double phi, double phid) const;
+  // Direction d's bound of u before the gate: solver.u_max, laterally lateral_u_max if set.
+  double u_max_of(Direction d) const;
   // Both directions' engagement (EngageConfig) for this solve into context_.
   void update_engagement(const StabilizerInput& in, const TFrame& frame);
   class DirectionThread;
