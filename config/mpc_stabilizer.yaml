@@ -17,7 +17,7 @@ predict_disturbance: false     # keep the observer's disturbance torque over the
 equilibrium_torque: none       # none | sagittal | lateral | both: the model holds the unmodified plan upright (a feed-forward torque; README: walking validation 4.7 -> 1.5, closed loop not better)
 follow_step: false             # the step after the modified one lands moved by Delta L too, as the planner re-anchors it (README: envelope unchanged, walking worse)
 parallel_directions: true      # the lateral direction solved on a second thread beside the sagittal one (same result, ~half the cycle on two free cores)
-lateral_u_max: -1             # the lateral bound of u [m/s^2]; < 0: solver.u_max as sagittally
+lateral_u_max: 0              # the lateral bound of u [m/s^2]; < 0: solver.u_max as sagittally (0: no lateral u; README "The CoM offset kept its rate": with it the lateral u and step chased each other after a sagittal push, push_in_place fell on seeds 2-3)
 u_gate:                        # when u may act (README "Walking with the stabilizer": walking, the model's prediction error alone holds u at its bound until the robot falls)
   mode: walking                # never | walking (while the plan strides) | always: u's bound opens with the measured lean
   lean_begin_rad: 0.035        # |phi + rate_time_s phidot| where u's bound starts to open [rad] (2 deg)

@@ -48,3 +48,11 @@ add_test(NAME mpc.closed_loop_runs_the_observer
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_observer_test.py
                  $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/push_in_place.yaml)
 set_tests_properties(mpc.closed_loop_runs_the_observer PROPERTIES LABELS integration TIMEOUT 300)
+
+# A recovered push stays recovered (push_in_place's forward push alone, mpc, 14 s, three
+# seeds): no fall and the executed CoM back on the plan. The CoM modification the engagement
+# left used to keep its rate once disengaged, and the robot fell 7 s after the push (~5 s).
+add_test(NAME mpc.recovery_holds
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/recovery_holds_test.py
+                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/push_in_place.yaml)
+set_tests_properties(mpc.recovery_holds PROPERTIES LABELS integration TIMEOUT 300)

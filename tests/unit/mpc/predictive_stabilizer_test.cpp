@@ -164,18 +164,29 @@ TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {
   PredictiveStabilizerConfig c = s.config.algorithm;
   c.mode = "mpc";
   c.engage.mode = "always";  // 0.4 rad/s x 0.1 s is below engage's lateral bound
-  for (const double towards_swing_side : {0.4, -0.4}) {
-    PredictiveStabilizer stabilizer(c, s.masses);
-    const StabilizerResult& r =
-        stabilizer.solve(leaning(s.tick_in_swing(0.1), 0.0, side * towards_swing_side), s.plan);
-    SCOPED_TRACE("lean rate towards the swing side " + std::to_string(towards_swing_side));
-    const double outward = side * r.step_offset.y();
-    EXPECT_LE(outward, a.max_step_offset + 1e-12);
-    EXPECT_GE(outward, -a.max_step_inward - 1e-12);
-    if (towards_swing_side > 0.0)
-      EXPECT_GT(outward, 0.005) << "outward " << outward << " m";
-    else
-      EXPECT_LT(outward, 0.0) << "outward " << outward << " m";
+  // With the lateral u (the paper's MPC) the step goes the lean's way. Without it (the
+  // default lateral_u_max 0) a lean towards the stance foot is answered by a wider step: the
+  // model rights itself on the wider double support (README "The CoM offset kept its rate");
+  // the bounds hold either way.
+  for (const double lateral_u_max : {-1.0, 0.0}) {
+    c.lateral_u_max = lateral_u_max;
+    for (const double towards_swing_side : {0.4, -0.4}) {
+      PredictiveStabilizer stabilizer(c, s.masses);
+      const StabilizerResult& r =
+          stabilizer.solve(leaning(s.tick_in_swing(0.1), 0.0, side * towards_swing_side), s.plan);
+      SCOPED_TRACE("lateral_u_max " + std::to_string(lateral_u_max) +
+                   ", lean rate towards the swing side " + std::to_string(towards_swing_side));
+      const double outward = side * r.step_offset.y();
+      EXPECT_LE(outward, a.max_step_offset + 1e-12);
+      EXPECT_GE(outward, -a.max_step_inward - 1e-12);
+      if (towards_swing_side > 0.0)
+        EXPECT_GT(outward, 0.005) << "outward " << outward << " m";
+      else if (lateral_u_max < 0.0)
+        EXPECT_LT(outward, 0.0) << "outward " << outward << " m";
+      if (lateral_u_max == 0.0)
+        EXPECT_TRUE(std::all_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v == 0.0; }))
+            << "no lateral u";
+    }
   }
 }
 
@@ -391,23 +402,23 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   c.engage.mode = "on_lean";
   c.engage.return_omega = 2.0;
   StabilizerInput in = leaning(s.tick_in_swing(0.1), 0.0, 0.0);  // calm: not engaged
-  in.com_offset = Eigen::Vector2d(0.0, -0.03);                     // 3 cm right of the plan
-  in.com_velocity_offset = Eigen::Vector2d(0.0, -0.007);          // and moving away
+  in.com_offset = Eigen::Vector2d(-0.03, 0.0);                     // 3 cm behind the plan
+  in.com_velocity_offset = Eigen::Vector2d(-0.007, 0.0);          // and moving away
   PredictiveStabilizer stabilizer(c, s.masses);
   const StabilizerResult r = stabilizer.solve(in, s.plan);
   ASSERT_TRUE(r.has_step);
   EXPECT_EQ(r.stats[0].iterations + r.stats[1].iterations, 0) << "nothing is optimized";
   EXPECT_EQ(r.step_offset.x(), 0.0);
   EXPECT_EQ(r.step_offset.y(), 0.0);
-  EXPECT_TRUE(std::all_of(r.u[0].begin(), r.u[0].end(), [](double v) { return v == 0.0; }))
-      << "no sagittal offset: no sagittal u";
-  const std::vector<double>& u = r.u[1];
+  EXPECT_TRUE(std::all_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v == 0.0; }))
+      << "no lateral offset: no lateral u";
+  const std::vector<double>& u = r.u[0];
   ASSERT_FALSE(u.empty());
-  EXPECT_GT(u.front(), 0.0) << "u pulls the CoM back to the left";
+  EXPECT_GT(u.front(), 0.0) << "u pulls the CoM forward, back to the plan";
   for (double v : u) EXPECT_LE(std::abs(v), c.solver.u_max + 1e-12);
-  // The lateral axis of the heading-0 T frame is world y: offset and rate in body-point units.
+  // The sagittal axis of the heading-0 T frame is world x: offset and rate in body-point units.
   const double ratio = s.masses.body() / s.masses.total;
-  double offset = in.com_offset.y() / ratio, rate = in.com_velocity_offset.y() / ratio;
+  double offset = in.com_offset.x() / ratio, rate = in.com_velocity_offset.x() / ratio;
   const double start = std::abs(offset);
   for (double v : u) {
     offset += r.u_step_s * rate;
@@ -418,7 +429,7 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   c.engage.return_omega = 0.0;
   PredictiveStabilizer still(c, s.masses);
   const StabilizerResult kept = still.solve(in, s.plan);
-  EXPECT_TRUE(std::all_of(kept.u[1].begin(), kept.u[1].end(), [](double v) { return v == 0.0; }))
+  EXPECT_TRUE(std::all_of(kept.u[0].begin(), kept.u[0].end(), [](double v) { return v == 0.0; }))
       << "return_omega 0: u = 0";
 }
 
