@@ -402,8 +402,8 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   c.engage.mode = "on_lean";
   c.engage.return_omega = 2.0;
   StabilizerInput in = leaning(s.tick_in_swing(0.1), 0.0, 0.0);  // calm: not engaged
-  in.com_offset = Eigen::Vector2d(-0.03, 0.0);                     // 3 cm behind the plan
-  in.com_velocity_offset = Eigen::Vector2d(-0.007, 0.0);          // and moving away
+  in.com_offset = Eigen::Vector2d(-0.03, 0.0);                   // 3 cm behind the plan
+  in.com_velocity_offset = Eigen::Vector2d(-0.007, 0.0);         // and moving away
   PredictiveStabilizer stabilizer(c, s.masses);
   const StabilizerResult r = stabilizer.solve(in, s.plan);
   ASSERT_TRUE(r.has_step);
@@ -415,7 +415,8 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   const std::vector<double>& u = r.u[0];
   ASSERT_FALSE(u.empty());
   EXPECT_GT(u.front(), 0.0) << "u pulls the CoM forward, back to the plan";
-  for (double v : u) EXPECT_LE(std::abs(v), c.solver.u_max + 1e-12);
+  for (double v : u)
+    EXPECT_LE(std::abs(v), c.solver.u_max + 1e-12);
   // The sagittal axis of the heading-0 T frame is world x: offset and rate in body-point units.
   const double ratio = s.masses.body() / s.masses.total;
   double offset = in.com_offset.x() / ratio, rate = in.com_velocity_offset.x() / ratio;
