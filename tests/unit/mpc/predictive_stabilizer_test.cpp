@@ -179,13 +179,15 @@ TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {
       const double outward = side * r.step_offset.y();
       EXPECT_LE(outward, a.max_step_offset + 1e-12);
       EXPECT_GE(outward, -a.max_step_inward - 1e-12);
-      if (towards_swing_side > 0.0)
+      if (towards_swing_side > 0.0) {
         EXPECT_GT(outward, 0.005) << "outward " << outward << " m";
-      else if (lateral_u_max < 0.0)
+      } else if (lateral_u_max < 0.0) {
         EXPECT_LT(outward, 0.0) << "outward " << outward << " m";
-      if (lateral_u_max == 0.0)
+      }
+      if (lateral_u_max == 0.0) {
         EXPECT_TRUE(std::all_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v == 0.0; }))
             << "no lateral u";
+      }
     }
   }
 }
