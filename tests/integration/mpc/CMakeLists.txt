@@ -27,32 +27,29 @@ add_test(NAME mpc.identification_writes_a_loadable_config
          COMMAND sh -c "\"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/identify_model_walking.yaml\" --identify \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" --no-observer > /dev/null && \"$<TARGET_FILE:lola_closed_loop>\" --scenario \"${PROJECT_SOURCE_DIR}/config/scenarios/stand.yaml\" --mpc-config \"${CMAKE_CURRENT_BINARY_DIR}/identified_walking.yaml\" > /dev/null")
 set_tests_properties(mpc.identification_writes_a_loadable_config PROPERTIES LABELS integration TIMEOUT 180)
 
+# One closed-loop ctest: python3 SCRIPT lola_closed_loop config/scenarios/SCENARIO
+# (deterministic, integration, at most 300 s).
+function(lola_closed_loop_test name script scenario)
+  add_test(NAME ${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+                   $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/${scenario})
+  set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT 300)
+endfunction()
+
 # The paper's Fig. 7 ordering for one push (config/scenarios/fig7_push.yaml): max inclination
 # with a 0.96 s horizon <= 0.8 s <= 0.72 s, no fall (lola_closed_loop, three runs, ~5 s).
-add_test(NAME mpc.fig7_horizon_ordering
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fig7_order_test.py
-                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/fig7_push.yaml)
-set_tests_properties(mpc.fig7_horizon_ordering PROPERTIES LABELS integration TIMEOUT 300)
+lola_closed_loop_test(mpc.fig7_horizon_ordering fig7_order_test.py fig7_push.yaml)
 
 # Walking 20 s at 0.3 m/s with mpc (config/scenarios/walk_forward.yaml, seeds 1-3): no fall,
 # |inclination| < 5 deg (lola_closed_loop, ~5 s). It fell after 5-8 s before u_gate.
-add_test(NAME mpc.walks_with_the_stabilizer
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/walk_mpc_test.py
-                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/walk_forward.yaml)
-set_tests_properties(mpc.walks_with_the_stabilizer PROPERTIES LABELS integration TIMEOUT 300)
+lola_closed_loop_test(mpc.walks_with_the_stabilizer walk_mpc_test.py walk_forward.yaml)
 
 # lola_closed_loop runs the observer (the default, as in the graph; --no-observer: phi_m):
 # push_in_place with mpc, no fall, a finite estimate in every row after 0.5 s, the inclination
 # used closer to the truth than phi_m without it (two runs, ~8 s).
-add_test(NAME mpc.closed_loop_runs_the_observer
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_observer_test.py
-                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/push_in_place.yaml)
-set_tests_properties(mpc.closed_loop_runs_the_observer PROPERTIES LABELS integration TIMEOUT 300)
+lola_closed_loop_test(mpc.closed_loop_runs_the_observer closed_loop_observer_test.py push_in_place.yaml)
 
 # A recovered push stays recovered (push_in_place's forward push alone, mpc, 14 s, three
 # seeds): no fall and the executed CoM back on the plan. The CoM modification the engagement
 # left used to keep its rate once disengaged, and the robot fell 7 s after the push (~5 s).
-add_test(NAME mpc.recovery_holds
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/recovery_holds_test.py
-                 $<TARGET_FILE:lola_closed_loop> ${PROJECT_SOURCE_DIR}/config/scenarios/push_in_place.yaml)
-set_tests_properties(mpc.recovery_holds PROPERTIES LABELS integration TIMEOUT 300)
+lola_closed_loop_test(mpc.recovery_holds recovery_holds_test.py push_in_place.yaml)

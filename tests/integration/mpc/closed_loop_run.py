@@ -1,5 +1,6 @@
 """One lola_closed_loop run of a scenario file with some of its keys changed: what the MPC's
-closed-loop ctests (fig7_order_test.py, walk_mpc_test.py, closed_loop_observer_test.py) are made of."""
+closed-loop ctests (fig7_order_test.py, walk_mpc_test.py, closed_loop_observer_test.py,
+recovery_holds_test.py) are made of."""
 import json
 import os
 import subprocess

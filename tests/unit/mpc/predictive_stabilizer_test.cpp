@@ -53,6 +53,13 @@ struct SteppingInPlace {
   uint64_t tick_in_swing(double fraction) const {
     return mpc_stabilizer::tick_in_swing(first_step(), fraction);
   }
+  /// The config's algorithm in mode mpc, engaged by a lean (engage.mode on_lean).
+  PredictiveStabilizerConfig mpc_on_lean() const {
+    PredictiveStabilizerConfig c = config.algorithm;
+    c.mode = "mpc";
+    c.engage.mode = "on_lean";
+    return c;
+  }
   PredictiveStabilizer make(const std::string& mode) const {
     PredictiveStabilizerConfig c = config.algorithm;
     c.mode = mode;
@@ -78,6 +85,11 @@ StabilizerInput leaning(uint64_t tick, double forward_rate, double left_rate) {
   in.inclination_rate = model::inclination_of_lean(forward_rate, left_rate, 0.0);
   in.z = {std::nan(""), std::nan("")};  // the static compression
   return in;
+}
+
+/// True if every entry of u is exactly 0 (no CoM modification).
+bool all_zero(const std::vector<double>& u) {
+  return std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; });
 }
 
 int side_sign(pattern::Foot f) {
@@ -120,7 +132,7 @@ TEST(PredictiveStabilizer, OffModifiesNothing) {
   EXPECT_EQ(r.foot_rotation, Eigen::Vector2d::Zero());
   EXPECT_EQ(r.foot_height, 0.0);
   for (const auto& u : r.u)
-    EXPECT_TRUE(std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; }));
+    EXPECT_TRUE(all_zero(u));
 }
 
 TEST(PredictiveStabilizer, TheSwingingStepIsTheOneModifiedAndTheResultAppliesLater) {
@@ -185,8 +197,7 @@ TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {
         EXPECT_LT(outward, 0.0) << "outward " << outward << " m";
       }
       if (lateral_u_max == 0.0) {
-        EXPECT_TRUE(std::all_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v == 0.0; }))
-            << "no lateral u";
+        EXPECT_TRUE(all_zero(r.u[1])) << "no lateral u";
       }
     }
   }
@@ -199,7 +210,7 @@ TEST(PredictiveStabilizer, TheHeuristicStepsWithoutACoMModification) {
   EXPECT_EQ(r.mode, StabilizerMode::kHeuristic);
   EXPECT_GT(r.step_offset.x(), 0.005);
   for (const auto& u : r.u)
-    EXPECT_TRUE(std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; }));
+    EXPECT_TRUE(all_zero(u));
   EXPECT_EQ(r.stats[0].iterations, 0);
 }
 
@@ -349,15 +360,12 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
 // `together` a lean in one direction engages both.
 TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "on_lean";
+  PredictiveStabilizerConfig c = s.mpc_on_lean();
   c.engage.hold_s = 1.6;
   c.engage.return_omega = 0.0;  // the return of a left CoM offset: its own test below
   auto silent = [](const StabilizerResult& r, int d) {
     const auto du = static_cast<std::size_t>(d);
-    return r.step_offset[d] == 0.0 && r.stats[du].iterations == 0 &&
-           std::all_of(r.u[du].begin(), r.u[du].end(), [](double v) { return v == 0.0; });
+    return r.step_offset[d] == 0.0 && r.stats[du].iterations == 0 && all_zero(r.u[du]);
   };
   const uint64_t tick = s.tick_in_swing(0.1);
   // A forward lean rate with lean = 0.1 s x rate above sagittal_lean_rad, none laterally.
@@ -399,9 +407,7 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
 // push_in_place fall 7 s after its forward push).
 TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "on_lean";
+  PredictiveStabilizerConfig c = s.mpc_on_lean();
   c.engage.return_omega = 2.0;
   StabilizerInput in = leaning(s.tick_in_swing(0.1), 0.0, 0.0);  // calm: not engaged
   in.com_offset = Eigen::Vector2d(-0.03, 0.0);                   // 3 cm behind the plan
@@ -412,8 +418,7 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   EXPECT_EQ(r.stats[0].iterations + r.stats[1].iterations, 0) << "nothing is optimized";
   EXPECT_EQ(r.step_offset.x(), 0.0);
   EXPECT_EQ(r.step_offset.y(), 0.0);
-  EXPECT_TRUE(std::all_of(r.u[1].begin(), r.u[1].end(), [](double v) { return v == 0.0; }))
-      << "no lateral offset: no lateral u";
+  EXPECT_TRUE(all_zero(r.u[1])) << "no lateral offset: no lateral u";
   const std::vector<double>& u = r.u[0];
   ASSERT_FALSE(u.empty());
   EXPECT_GT(u.front(), 0.0) << "u pulls the CoM forward, back to the plan";
@@ -432,8 +437,7 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   c.engage.return_omega = 0.0;
   PredictiveStabilizer still(c, s.masses);
   const StabilizerResult kept = still.solve(in, s.plan);
-  EXPECT_TRUE(std::all_of(kept.u[0].begin(), kept.u[0].end(), [](double v) { return v == 0.0; }))
-      << "return_omega 0: u = 0";
+  EXPECT_TRUE(all_zero(kept.u[0])) << "return_omega 0: u = 0";
 }
 
 // A step that engages within engage.late_step_s of its touchdown keeps where it is going (moved
@@ -441,9 +445,7 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
 // the next step is modified as usual. With late_step_s 0 the same solve moves the step.
 TEST(PredictiveStabilizer, ALateEngagedStepKeepsWhereItIsGoing) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "on_lean";
+  PredictiveStabilizerConfig c = s.mpc_on_lean();
   c.engage.together = true;
   c.engage.late_step_s = 0.25;
   ASSERT_LT(c.freeze_before_touchdown_s, 0.2);
@@ -489,9 +491,7 @@ TEST(PredictiveStabilizer, WhileWalkingTheWalkingLeanBoundEngages) {
   ASSERT_GT(walking.footsteps.size(), 4u);
   // a step of the walk, not its start
   const uint64_t tick = tick_in_swing(walking.footsteps[3], 0.1);
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "on_lean";
+  PredictiveStabilizerConfig c = s.mpc_on_lean();
   c.engage.together = true;
   c.engage.sagittal_lean_rad = 0.02;
   auto engaged = [&](double walking_bound, double lean_rad, const pattern::WalkingPattern& plan,

@@ -78,9 +78,9 @@ struct Files {
   std::string lsik = LOLA_SOURCE_DIR "/config/local_stabilizer_ik.yaml";
   std::string mpc = LOLA_SOURCE_DIR "/config/mpc_stabilizer.yaml";
   std::string observer_config = LOLA_SOURCE_DIR "/config/observer.yaml";
-  bool observer = true;        // the observer's estimate instead of phi_m, as in the graph
   bool observer_flag = false;  // --observer given (the default, kept for explicit commands)
-  bool no_observer = false;    // --no-observer: phi_m for both controllers
+  bool no_observer = false;    // --no-observer: phi_m for both controllers, else the observer's
+                               // estimate as in the graph
   std::string identify;  // fit the prediction model, write the mpc config here
   bool validate = false;   // check the prediction against the truth after each push
   std::string u_probes;    // "T:UX:UY:D;...": known CoM acceleration modifications (identification)
@@ -171,7 +171,7 @@ int run(const Files& files) {
   // each sample with the plan at its tick and the executed foot offsets of the tick before; its
   // valid estimate replaces phi_m for the local stabilizer and starts the MPC (z, zdot, d).
   std::optional<observer::BipedObserver> observer;
-  if (files.observer) {
+  if (!files.no_observer) {
     observer::NodeConfig observer_config;
     config::load_file(files.observer_config, observer_config);
     if (observer_config.algorithm.mass_properties_from_robot)
@@ -654,7 +654,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "lola_closed_loop: --observer-config with --no-observer\n");
     return 2;
   }
-  files.observer = !files.no_observer;
   if (files.scenario.empty()) {
     std::fprintf(stderr, "lola_closed_loop: --scenario FILE is required\n");
     return 2;
