@@ -371,6 +371,9 @@ def build_parser():
     env.add_argument("--after-push-s", type=float, default=8.0, metavar="S",
                      help="simulated time after the push's end (default 8 s: with 3 s, falls "
                           "3.5-7 s after a push counted as survived)")
+    env.add_argument("--keep-logs", action="store_true",
+                     help="keep every run's per-tick log (*.csv, ~6 MB a run); by default only the "
+                          "runs at each limit (largest force survived, lowest failure) keep theirs")
     env.add_argument("--mpc-config", metavar="FILE",
                      help="closed_loop backend: this mpc_stabilizer config instead of "
                           "config/mpc_stabilizer.yaml (e.g. another heuristic_gain)")

@@ -439,12 +439,29 @@ def _bisect(ctx, mode, direction, bound, push_starts_s):
         survived = max((f for f, ok in outcome.items() if ok and f < failure), default=0.0)
         survived, fell = narrow(survived, fell)
     fell = min((f for f, ok in outcome.items() if not ok), default=None)
+    if not getattr(args, "keep_logs", False):
+        _drop_logs(ctx, runs, keep_forces=(survived, fell))
     impulse = survived * args.duration_s
     monotone = all((f <= survived) == ok for f, ok in outcome.items())
     return {"stabilizer_mode": mode, "direction_deg": direction, "max_impulse_Ns": impulse,
             "max_force_N": survived, "lowest_fall_force_N": fell,  # the lowest failure: a fall or not upright
             "lipm_bound_Ns": bound, "fraction_of_bound": impulse / bound if bound > 0 else None,
             "monotone": monotone, "stabilizer_ran": summarize_ran(r["stabilizer"] for r in runs), "runs": runs}
+
+
+def _drop_logs(ctx, runs, keep_forces):
+    """Removes the per-tick logs (*.csv, ~6 MB a run) of the runs not at the limit: a full
+    sweep of 70 runs per envelope otherwise writes ~1 GB. The runs at keep_forces (the largest
+    force survived, the lowest failure) keep theirs for tools/plot_scenario.py; every run keeps
+    its metrics.json and scenario (--keep-logs keeps everything)."""
+    for run in runs:
+        run["log_kept"] = any(f is not None and abs(run["force_N"] - f) < 1e-9 for f in keep_forces)
+        if run["log_kept"]:
+            continue
+        run_dir = os.path.join(ctx["out"], run["dir"])
+        for name in (os.listdir(run_dir) if os.path.isdir(run_dir) else ()):
+            if name.endswith(".csv"):
+                os.remove(os.path.join(run_dir, name))
 
 
 def summarize_ran(kinds):

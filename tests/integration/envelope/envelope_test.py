@@ -2,8 +2,8 @@
 """The quick form of `deploy/compose envelope`: two directions, stabilizer off, a coarse
 tolerance. Checks envelope.json's structure, the bisection's monotonicity (a force above the
 reported limit fell, the limit itself (or the baseline's 0 N) did not, every run at or below
-the limit survived, at each push step), the tolerance, the LIPM bound (positive, finite) and
-that the output says which stabilizer ran.
+the limit survived, at each push step), the tolerance, the LIPM bound (positive, finite), that
+the output says which stabilizer ran, and that only the runs at a limit keep their per-tick log.
 
 usage: envelope_test.py --backend graph|closed_loop [--push-steps N] [--domain N] [--keep DIR]
 """
@@ -111,6 +111,12 @@ def main(argv):
         else:
             check(False, f"no {scenario_file}")
         for run in runs:
+            # the per-tick logs only of the runs at the limit (--keep-logs: all)
+            at_limit = run["force_N"] in (r["max_force_N"], r["lowest_fall_force_N"])
+            run_dir = os.path.join(out, run.get("dir", ""))
+            logs = [f for f in os.listdir(run_dir) if f.endswith(".csv")] if os.path.isdir(run_dir) else []
+            check(run.get("log_kept") == at_limit and bool(logs) == at_limit,
+                  f"{name}: {run_dir}: log kept {run.get('log_kept')}, logs {logs}, at the limit {at_limit}")
             for key in ("force_N", "impulse_Ns", "fell", "final_inclination_deg", "survived",
                         "max_abs_inclination_deg", "stabilizer"):
                 check(key in run, f"{name}: a run without '{key}'")
