@@ -28,7 +28,7 @@ ik:
 stabilizer:
   inclination_stiffness: {x: 825.0, y: 825.0}     # K_p, inclination error -> restoring torque [N m/rad]
   inclination_damping: {x: 250.0, y: 250.0}      # K_d, inclination rate error -> torque [N m s/rad]
-  max_torque_modification: {x: 25.0, y: 50.0}    # T_max, |restoring torque| [N m]
+  max_torque_modification: {x: 50.0, y: 80.0}    # T_max, |restoring torque| [N m]: the support bounds it (step 3's CoP clamp), not the cap (README: 25 / 50 left a lateral tilt unrighted in double support)
   cop_margin: 0.01                               # desired CoPs this far inside the sole edges [m]
   foot_torque_damping: {x: 25.0, y: 75.0}        # D, foot torque admittance: rate = torque error / D [N m s/rad]
   foot_rotation_time_constant: 0.5               # T_rot, leak of the foot rotation [s]

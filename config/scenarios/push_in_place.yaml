@@ -3,9 +3,10 @@
 # --set stabilizer.mode=off|heuristic|mpc`; `deploy/compose demo` runs off and mpc and
 # compares them). The pushes start 0.1 step after a liftoff of the left foot (ticks 4331 and
 # 9131: the envelope's phase 0.1; the left push comes while the left foot swings). Both are
-# beyond what `off` survives (envelope in the README: 0 deg 12.5 N s = 62 N, 90 deg 11.1 N s
-# = 55 N) and within what `mpc` survives (18.0 N s = 90 N, 14.8 N s = 74 N): with `off` the
-# robot falls at the first push, with `mpc` it recovers from both (ctest mpc.fig4_push_recovery).
+# beyond what `off` survives (the README's closed-loop envelope: 0 deg 11.7 N s = 58 N, 90 deg
+# 11.1 N s = 55 N) and within what `mpc` survives (19.5 N s = 97 N, 16.7 N s = 83 N): 80 N is
+# about the midpoint forward, 60 N is nearer off's limit sideways. With `off` the robot falls
+# at the first push, with `mpc` it recovers from both (ctest mpc.fig4_push_recovery).
 description: "stepping in place, 0.2 s pushes at the torso: 80 N forward, then 60 N to the left"
 duration_s: 14.0
 seed: 1
