@@ -7,7 +7,8 @@ apply_delay_ticks: 4           # L: the result of tick k applies from tick k + L
 heuristic_gain: 0.2            # k_1 of (21) in mode heuristic [-]: its best worst-direction envelope (README; 0.6 falls without a push)
 initial_step_gain: 0.3         # k_1 of (21) for mpc's Delta L^0 [-] (the heuristic's before; the mpc's envelope was the same from 0.3 to 1.2)
 freeze_before_touchdown_s: 0.1 # Delta L frozen this close to the touchdown [s]
-max_step_offset: 0.15          # |Delta L| sagittal and lateral outward [m]
+max_step_offset: 0.15          # |Delta L| lateral outward, and sagittal while max_step_sagittal < 0 [m] (0.2 for both: 270 deg worse, README)
+max_step_sagittal: 0.2         # |Delta L| sagittal [m]; < 0: max_step_offset (0.15 -> 0.2: in place 0 / 180 deg 19.5 / 25.2 -> 21.1 / 26.4 N s; Fig. 7's order moved from 87 to 105 N: README "The local stabilizer's torque caps")
 max_step_inward: 0.03          # lateral Delta L towards the stance foot [m] (no leg crossing)
 foot_rotation_gain: 0.0        # Delta c = -gain * predicted inclination at the touchdown [-] (mpc only; 0: README, 0.5 gains a little stepping in place but walking falls)
 max_foot_rotation: 0.08        # [rad]

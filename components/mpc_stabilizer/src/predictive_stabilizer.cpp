@@ -487,8 +487,10 @@ void PredictiveStabilizer::solve_direction(Direction d) {
     H.touchdown_step = td <= n ? td : -1;
     k1 = std::min(td, n);
     if (d == Direction::kSagittal) {
-      H.parameter_min = -config_.max_step_offset;
-      H.parameter_max = config_.max_step_offset;
+      const double bound =
+          config_.max_step_sagittal >= 0.0 ? config_.max_step_sagittal : config_.max_step_offset;
+      H.parameter_min = -bound;
+      H.parameter_max = bound;
     } else if (step->side == pattern::Foot::kLeft) {  // lateral axis points left: outward +
       H.parameter_min = -config_.max_step_inward;
       H.parameter_max = config_.max_step_offset;

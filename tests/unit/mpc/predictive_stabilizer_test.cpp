@@ -167,6 +167,32 @@ TEST(PredictiveStabilizer, ASagittalPushIsAnsweredInItsDirectionWithinTheBounds)
   }
 }
 
+// The sagittal step has a bound of its own (max_step_sagittal), the lateral one keeps
+// max_step_offset; max_step_sagittal < 0 is max_step_offset.
+TEST(PredictiveStabilizer, TheSagittalStepBoundIsItsOwn) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.config.algorithm;
+  c.mode = "mpc";
+  c.engage.mode = "always";
+  c.max_step_offset = 0.15;
+  const int side = side_sign(s.first_step().side);
+  // A forward and outward lean whose unbounded answer is above 4 mm in both directions.
+  const auto lean = leaning(s.tick_in_swing(0.1), 0.3, side * 0.4);
+  for (const double sagittal : {0.004, -1.0}) {
+    c.max_step_sagittal = sagittal;
+    PredictiveStabilizer stabilizer(c, s.masses);
+    const StabilizerResult& r = stabilizer.solve(lean, s.plan);
+    SCOPED_TRACE("max_step_sagittal " + std::to_string(sagittal));
+    const double bound = sagittal >= 0.0 ? sagittal : c.max_step_offset;
+    EXPECT_LE(std::abs(r.step_offset.x()), bound + 1e-12);
+    EXPECT_GT(r.step_offset.x(), std::min(0.9 * bound, 0.005))
+        << "step offset " << r.step_offset.x() << " m";
+    EXPECT_GT(side * r.step_offset.y(), 0.004)
+        << "outward " << side * r.step_offset.y() << " m: not bound by it";
+    EXPECT_LE(side * r.step_offset.y(), c.max_step_offset + 1e-12);
+  }
+}
+
 // Laterally the swing foot steps outward for a push to its own side, and for a push to the
 // stance side moves at most max_step_inward towards the stance foot (the legs never cross).
 TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {

@@ -22,8 +22,8 @@
 //  5. Gamma: Delta L, and from the predicted state at the touchdown the swing foot rotation
 //     Delta c (against the predicted inclination) and height Delta z (the contact point meets
 //     the ground for the predicted inclination), each with a gain and a limit.
-// Step bounds P: sagittal +-max_step_offset; lateral outward max_step_offset, inward
-// max_step_inward (the feet never cross).
+// Step bounds P: sagittal +-max_step_sagittal (max_step_offset if < 0); lateral outward
+// max_step_offset, inward max_step_inward (the feet never cross).
 // Frames: Delta L, u and Delta c are in the T frame (frame_yaw); the executed modification and
 // the foot offsets the input carries are in the world.
 // No allocation in solve() after construction. With parallel_directions the lateral
@@ -145,7 +145,8 @@ struct PredictiveStabilizerConfig {
   double heuristic_gain = 0.6;         // k_1 of (21) in mode heuristic [-]
   double initial_step_gain = 0.6;      // k_1 of (21) for mpc's Delta L^0 [-]
   double freeze_before_touchdown_s = 0.1;  // Delta L frozen this close to the touchdown [s]
-  double max_step_offset = 0.15;       // |Delta L| (sagittal; lateral outward) [m]
+  double max_step_offset = 0.15;       // |Delta L| lateral outward (sagittal: below) [m]
+  double max_step_sagittal = -1.0;     // |Delta L| sagittal [m]; < 0: max_step_offset
   double max_step_inward = 0.03;       // lateral Delta L towards the stance foot [m]
   double foot_rotation_gain = 1.0;     // Delta c = -gain * predicted inclination [-]
   double max_foot_rotation = 0.08;     // [rad]
@@ -186,6 +187,8 @@ struct PredictiveStabilizerConfig {
     v.field("freeze_before_touchdown_s", freeze_before_touchdown_s, "[s]", config::Range{0.0, 1.0});
     v.field("max_step_offset", max_step_offset, "[m]", config::Range{0.0, 0.5});
     v.field("max_step_inward", max_step_inward, "[m]", config::Range{0.0, 0.3});
+    v.field("max_step_sagittal", max_step_sagittal, "[m] (< 0: max_step_offset)",
+            config::Range{-1.0, 0.5});
     v.field("foot_rotation_gain", foot_rotation_gain, "", config::Range{0.0, 5.0});
     v.field("max_foot_rotation", max_foot_rotation, "[rad]", config::Range{0.0, 0.5});
     v.field("foot_height_gain", foot_height_gain, "", config::Range{0.0, 5.0});
