@@ -145,8 +145,8 @@ struct PredictiveStabilizerConfig {
   double heuristic_gain = 0.6;         // k_1 of (21) in mode heuristic [-]
   double initial_step_gain = 0.6;      // k_1 of (21) for mpc's Delta L^0 [-]
   double freeze_before_touchdown_s = 0.1;  // Delta L frozen this close to the touchdown [s]
-  double max_step_offset = 0.15;       // |Delta L| lateral outward (sagittal: below) [m]
-  double max_step_sagittal = -1.0;     // |Delta L| sagittal [m]; < 0: max_step_offset
+  double max_step_offset = 0.15;           // |Delta L| lateral outward (sagittal: below) [m]
+  double max_step_sagittal = -1.0;         // |Delta L| sagittal [m]; < 0: max_step_offset
   double max_step_inward = 0.03;       // lateral Delta L towards the stance foot [m]
   double foot_rotation_gain = 1.0;     // Delta c = -gain * predicted inclination [-]
   double max_foot_rotation = 0.08;     // [rad]
