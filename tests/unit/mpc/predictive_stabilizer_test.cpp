@@ -53,11 +53,12 @@ struct SteppingInPlace {
   uint64_t tick_in_swing(double fraction) const {
     return mpc_stabilizer::tick_in_swing(first_step(), fraction);
   }
-  /// The config's algorithm in mode mpc, engaged by a lean (engage.mode on_lean).
-  PredictiveStabilizerConfig mpc_on_lean() const {
+  /// The config's algorithm in mode mpc with engage.mode `engage_mode` (always: every solve
+  /// solves; on_lean: from a lean above engage's bounds on).
+  PredictiveStabilizerConfig mpc_config(const std::string& engage_mode) const {
     PredictiveStabilizerConfig c = config.algorithm;
     c.mode = "mpc";
-    c.engage.mode = "on_lean";
+    c.engage.mode = engage_mode;
     return c;
   }
   PredictiveStabilizer make(const std::string& mode) const {
@@ -171,9 +172,7 @@ TEST(PredictiveStabilizer, ASagittalPushIsAnsweredInItsDirectionWithinTheBounds)
 // max_step_offset; max_step_sagittal < 0 is max_step_offset.
 TEST(PredictiveStabilizer, TheSagittalStepBoundIsItsOwn) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "always";
+  PredictiveStabilizerConfig c = s.mpc_config("always");
   c.max_step_offset = 0.15;
   const int side = side_sign(s.first_step().side);
   // A forward and outward lean whose unbounded answer is above 4 mm in both directions.
@@ -199,9 +198,8 @@ TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {
   const SteppingInPlace s;
   const auto& a = s.config.algorithm;
   const int side = side_sign(s.first_step().side);  // +1: the left foot swings
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "always";  // 0.4 rad/s x 0.1 s is below engage's lateral bound
+  // 0.4 rad/s x 0.1 s is below engage's lateral bound
+  PredictiveStabilizerConfig c = s.mpc_config("always");
   // With the lateral u (the paper's MPC) the step goes the lean's way. Without it (the
   // default lateral_u_max 0) a lean towards the stance foot is answered by a wider step: the
   // model rights itself on the wider double support (README "The CoM offset kept its rate");
@@ -246,9 +244,8 @@ TEST(PredictiveStabilizer, TheHeuristicStepsWithoutACoMModification) {
 // it is answered.
 TEST(PredictiveStabilizer, WithANominalGaitTheLearnedLeanIsLeftAlone) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "always";  // the small lean must be answered without the nominal gait
+  // the small lean must be answered without the nominal gait
+  PredictiveStabilizerConfig c = s.mpc_config("always");
   c.nominal_gait.directions = "both";
   PredictiveStabilizer stabilizer(c, s.masses);
   const uint64_t tick = s.tick_in_swing(0.1);
@@ -347,9 +344,7 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
         if (v != 0.0) return true;
     return false;
   };
-  PredictiveStabilizerConfig c = s.config.algorithm;
-  c.mode = "mpc";
-  c.engage.mode = "always";  // the u gate alone
+  PredictiveStabilizerConfig c = s.mpc_config("always");  // the u gate alone
   c.u_gate.mode = "walking";
   {
     PredictiveStabilizer gated(c, s.masses);
@@ -386,7 +381,7 @@ TEST(PredictiveStabilizer, WhileThePlanWalksOnlyALeanOpensTheComModification) {
 // `together` a lean in one direction engages both.
 TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.mpc_on_lean();
+  PredictiveStabilizerConfig c = s.mpc_config("on_lean");
   c.engage.hold_s = 1.6;
   c.engage.return_omega = 0.0;  // the return of a left CoM offset: its own test below
   auto silent = [](const StabilizerResult& r, int d) {
@@ -433,7 +428,7 @@ TEST(PredictiveStabilizer, OnLeanTheMpcActsFromAPushOnUntilHoldSAfterIt) {
 // push_in_place fall 7 s after its forward push).
 TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.mpc_on_lean();
+  PredictiveStabilizerConfig c = s.mpc_config("on_lean");
   c.engage.return_omega = 2.0;
   StabilizerInput in = leaning(s.tick_in_swing(0.1), 0.0, 0.0);  // calm: not engaged
   in.com_offset = Eigen::Vector2d(-0.03, 0.0);                   // 3 cm behind the plan
@@ -471,7 +466,7 @@ TEST(PredictiveStabilizer, DisengagedTheCoMModificationReturnsToThePlan) {
 // the next step is modified as usual. With late_step_s 0 the same solve moves the step.
 TEST(PredictiveStabilizer, ALateEngagedStepKeepsWhereItIsGoing) {
   const SteppingInPlace s;
-  PredictiveStabilizerConfig c = s.mpc_on_lean();
+  PredictiveStabilizerConfig c = s.mpc_config("on_lean");
   c.engage.together = true;
   c.engage.late_step_s = 0.25;
   ASSERT_LT(c.freeze_before_touchdown_s, 0.2);
@@ -517,7 +512,7 @@ TEST(PredictiveStabilizer, WhileWalkingTheWalkingLeanBoundEngages) {
   ASSERT_GT(walking.footsteps.size(), 4u);
   // a step of the walk, not its start
   const uint64_t tick = tick_in_swing(walking.footsteps[3], 0.1);
-  PredictiveStabilizerConfig c = s.mpc_on_lean();
+  PredictiveStabilizerConfig c = s.mpc_config("on_lean");
   c.engage.together = true;
   c.engage.sagittal_lean_rad = 0.02;
   auto engaged = [&](double walking_bound, double lean_rad, const pattern::WalkingPattern& plan,
@@ -597,9 +592,8 @@ TEST(PredictiveStabilizer, ASolveAllocatesNothing) {
   const SteppingInPlace s;
   for (const std::string nominal : {"none", "both"}) {  // with the nominal gait's prediction too
     SCOPED_TRACE("nominal_gait.directions " + nominal);
-    PredictiveStabilizerConfig c = s.config.algorithm;
-    c.mode = "mpc";
-    c.engage.mode = "always";  // every solve solves: the leans below stay under engage's bounds
+    // every solve solves: the leans below stay under engage's bounds
+    PredictiveStabilizerConfig c = s.mpc_config("always");
     c.nominal_gait.directions = nominal;
     PredictiveStabilizer stabilizer(c, s.masses);
     const uint64_t first = s.tick_in_swing(0.0);
