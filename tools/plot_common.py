@@ -129,14 +129,19 @@ def labels(arg, runs, default):
     return [default(r) for r in runs]
 
 
-def push_window(runs, tool):
-    """(start, end) of the first push of the first run that has one, or None."""
+def push_windows(runs, tool):
+    """[(start, end)] of every push of the first run that has any, in time order ([] if none)."""
     for run in runs:
         pushes = read_metrics(run, tool).get("pushes") or read_scenario(run).get("pushes") or []
         if pushes:
-            p = min(pushes, key=lambda p: p["start_s"])
-            return p["start_s"], p["start_s"] + p.get("duration_s", 0.1)
-    return None
+            return sorted((p["start_s"], p["start_s"] + p.get("duration_s", 0.1)) for p in pushes)
+    return []
+
+
+def push_window(runs, tool):
+    """(start, end) of the first push of the first run that has one, or None."""
+    windows = push_windows(runs, tool)
+    return windows[0] if windows else None
 
 
 def inclination_limits(series, fell):

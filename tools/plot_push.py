@@ -60,11 +60,13 @@ def main(argv):
         ax.set_ylabel(f"inclination {axis} [deg]")
         ax.set_title(f"true upper body inclination {what}")
         ax.legend(loc="best")
-    window = pc.push_window(args.runs, TOOL)
+    windows = pc.push_windows(args.runs, TOOL)  # every push shaded (Fig. 4 has one in x, one in y)
     for ax in axes:
         ax.grid(True, alpha=0.3)
-        if window:
+        for window in windows:
             ax.axvspan(*window, color="0.85", alpha=0.5, linewidth=0)
+    if t:
+        axes[-1].set_xlim(min(t), max(t))
     axes[-1].set_xlabel("time t [s]")
     pc.save(fig, args.out)
     return 0
