@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -46,6 +47,14 @@ TEST(LocalStabilizerIk, ConfigFileLoads) {
   NodeConfig again;
   config::load_node(config::parse_yaml(config::to_yaml(config), "round trip"), "round trip", again);
   EXPECT_EQ(config::to_yaml(again), config::to_yaml(config));
+}
+
+TEST(LocalStabilizerIk, TheStabilizerDefaultsAreTheShippedTuning) {
+  // A LocalStabilizerConfig built in code behaves as the shipped file does: its defaults are
+  // the file's `stabilizer` section, key for key (to_yaml names the key that differs).
+  NodeConfig config;
+  config::load_file(std::string(LOLA_CONFIG_DIR) + "/local_stabilizer_ik.yaml", config);
+  EXPECT_EQ(config::to_yaml(LocalStabilizerConfig{}), config::to_yaml(config.algorithm.stabilizer));
 }
 
 TEST(LocalStabilizerIk, RefusesAFeedbackGainBeyondDeadBeat) {
@@ -123,13 +132,17 @@ TEST(LocalStabilizerIk, TheStabilizersFootModificationReachesTheJoints) {
   LocalStabilizerIk controller(robot, config);
   controller.resynchronize(sensors, targets);
   TaskKinematics check(robot);
+  // The IK follows the executed (modified) targets, not the plan: within its lag behind a
+  // target that moves (task_feedback_gain 200 /s), far below the modification (> 1e-3 rad).
+  double max_error = 0.0;
   for (int k = 0; k < 500; ++k) {
     controller.step(targets, sensors);
-    // The IK follows the executed (modified) targets, not the plan.
-    ASSERT_LT(testing::task_error_norm(check, controller.ik().base_pose(), controller.ik().q(),
-                                       controller.executed_targets()),
-              1e-5);
+    max_error = std::max(
+        max_error, testing::task_error_norm(check, controller.ik().base_pose(), controller.ik().q(),
+                                            controller.executed_targets()));
   }
+  std::printf("[ figures  ] IK error against the executed targets: max %.2e\n", max_error);
+  EXPECT_LT(max_error, 2e-5);
   // Toes down on both soles (rotation about their +y), realized by the ankle pitch joints.
   const TaskTargets& executed = controller.executed_targets();
   for (model::Side side : model::kSides) {

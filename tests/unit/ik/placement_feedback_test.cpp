@@ -210,7 +210,8 @@ TEST(PlacementFeedback, DecaysOnceBothFeetArePlannedDown) {
   s.targets.contact[kLeft] = true;
   double previous = built;
   const double factor = 1.0 - kTick / config.placement_fade_time;
-  for (int k = 1; k <= 500; ++k) {
+  const int ticks = static_cast<int>(std::ceil(5.0 * config.placement_fade_time / kTick));  // e^-5
+  for (int k = 1; k <= ticks; ++k) {
     const LocalStabilizerState& state = stabilizer.step(s.targets, s.sensors, true);
     const double c = state.feet[kLeft].placement.x();
     EXPECT_LT(c, previous) << k;

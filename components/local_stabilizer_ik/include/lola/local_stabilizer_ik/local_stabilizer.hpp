@@ -77,17 +77,21 @@ struct AxisPair {
   }
 };
 
+// The defaults are the shipped tuning, config/local_stabilizer_ik.yaml's `stabilizer` section
+// (test LocalStabilizerIk.TheStabilizerDefaultsAreTheShippedTuning keeps them equal).
 struct LocalStabilizerConfig {
   // Inclination PD law (step 2). The gravitational toppling stiffness of the 60 kg robot
-  // with its CoM 0.93 m up is M g h = 550 N m/rad: these gains restore a part of it.
-  AxisPair inclination_stiffness{300.0, 300.0};  // K_p [N m/rad]
-  AxisPair inclination_damping{30.0, 30.0};      // K_d [N m s/rad]
-  AxisPair max_torque_modification{25.0, 50.0};  // T_max [N m]
+  // with its CoM 0.93 m up is M g h = 550 N m/rad: K_p is 1.5 times that.
+  AxisPair inclination_stiffness{825.0, 825.0};  // K_p [N m/rad]
+  AxisPair inclination_damping{250.0, 250.0};    // K_d [N m s/rad]
+  // The support bounds the restoring torque (step 3's CoP clamp); T_max only caps the PD.
+  // 50 N m is M g x 9 cm (half the stance width), 80 N m above a 10 cm half sole's 58 N m
+  // (README: 25 / 50 left a lateral tilt unrighted in double support).
+  AxisPair max_torque_modification{50.0, 80.0};  // T_max [N m]
   double cop_margin = 0.01;  // desired CoPs stay this far inside the sole edges [m]
-  // Foot torque admittance (step 4). With the rubber sole's rotational stiffness (3e5 N/m
-  // over 0.22 m x 0.10 m: 1200 N m/rad in pitch, 250 in roll) D / k gives a closed-loop
-  // time constant of about 40 ms.
-  AxisPair foot_torque_damping{10.0, 50.0};   // D [N m s/rad]
+  // Foot torque admittance (step 4): D over the sole's rotational stiffness is the
+  // closed-loop time constant (README "Defaults": about 30 ms).
+  AxisPair foot_torque_damping{25.0, 75.0};   // D [N m s/rad]
   double foot_rotation_time_constant = 0.5;   // T_rot [s]
   AxisPair max_foot_rotation{0.1, 0.1};       // delta_max [rad]
   AxisPair max_foot_rotation_rate{0.5, 0.5};  // [rad/s]
@@ -102,7 +106,7 @@ struct LocalStabilizerConfig {
   bool placement_feedback = true;
   double placement_time_constant = 0.03;  // T_p [s]
   double max_placement_correction = 0.05;  // c_max, per axis [m]
-  double placement_fade_time = 0.1;        // fade-out once both feet are planned down [s]
+  double placement_fade_time = 0.5;        // fade-out once both feet are planned down [s]
   template <class V>
   void visit(V& v) {
     v.section("inclination_stiffness", inclination_stiffness, "K_p [N m/rad]");
