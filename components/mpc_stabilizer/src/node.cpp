@@ -229,7 +229,7 @@ class MpcStabilizerNode {
     input_.inclination_rate = rate;
     input_.z = {NAN, NAN};
     input_.zd = {0.0, 0.0};
-    input_.disturbance = {0.0, 0.0};
+    input_.disturbance.setZero();
     // The executed modification and the estimate of this tick or the newest before it.
     const ModificationSample* mod = nullptr;
     for (const ModificationSample& c : modifications_)
@@ -251,12 +251,13 @@ class MpcStabilizerNode {
       if (phi.allFinite() && phid.allFinite() && std::isfinite(sx[0] + sx[2] + sy[0] + sy[2] + sx[4] + sy[4])) {
         input_.inclination = phi;
         input_.inclination_rate = phid;
-        // z, zdot, d per direction: the observer's frame heads along the feet's mean yaw,
-        // the horizon's along the stance foot's; the difference is ignored.
+        // z, zdot: each direction model's own vertical states, taken over as they are; d, a
+        // torque per direction of the observer's frame (the feet's mean yaw), goes through the
+        // world like the lean, since the horizon heads along the stance foot.
         if (config_.estimate_states == "all") {
           input_.z = {sx[0], sy[0]};
           input_.zd = {sx[2], sy[2]};
-          input_.disturbance = {sx[4], sy[4]};
+          input_.disturbance = model::inclination_of_lean(sx[4], sy[4], yaw);
         }
         ++estimates_used_;
       }

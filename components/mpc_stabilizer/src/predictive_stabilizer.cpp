@@ -371,7 +371,8 @@ void PredictiveStabilizer::set_motion(Direction d, int k, const pattern::Pattern
   const auto di = static_cast<std::size_t>(direction_index(d));
   ModelInputs& mi = horizons_[di].motion[static_cast<std::size_t>(k)];
   mi = model_inputs(sample, frame, d, masses_, in.foot_offsets);
-  mi.external_torque = config_.predict_disturbance ? in.disturbance[di] : 0.0;
+  mi.external_torque =
+      config_.predict_disturbance ? direction_inclination(in.disturbance, frame, d) : 0.0;
   if (nominal_on_[di]) {  // the undisturbed gait: the plan's feet without executed offsets
     static const std::array<Eigen::Vector3d, 2> kNoOffsets{Eigen::Vector3d::Zero(),
                                                            Eigen::Vector3d::Zero()};

@@ -192,6 +192,33 @@ TEST(PredictiveStabilizer, TheSagittalStepBoundIsItsOwn) {
   }
 }
 
+// With predict_disturbance the observer's d acts on the horizon as a world torque, seen
+// along the horizon's own axes: a torque that leans the robot forward moves only the
+// sagittal solve (and the step forward), one that leans it to the left only the lateral one.
+TEST(PredictiveStabilizer, ThePredictedDisturbanceIsAWorldTorqueAlongTheHorizonsAxes) {
+  const SteppingInPlace s;
+  PredictiveStabilizerConfig c = s.mpc_config("always");
+  c.predict_disturbance = true;
+  const auto sagittal = static_cast<std::size_t>(direction_index(Direction::kSagittal));
+  const auto lateral = static_cast<std::size_t>(direction_index(Direction::kLateral));
+  auto solve = [&](double forward, double left) {
+    PredictiveStabilizer stabilizer(c, s.masses);
+    StabilizerInput in = leaning(s.tick_in_swing(0.1), 0.0, 0.0);
+    in.disturbance = model::inclination_of_lean(forward, left, 0.0);  // [N m], heading 0
+    return stabilizer.solve(in, s.plan);
+  };
+  const StabilizerResult none = solve(0.0, 0.0);
+  const StabilizerResult ahead = solve(30.0, 0.0);
+  const StabilizerResult aside = solve(0.0, 30.0);
+  EXPECT_GT(ahead.stats[sagittal].initial_cost, none.stats[sagittal].initial_cost);
+  EXPECT_GT(ahead.step_offset.x(), none.step_offset.x() + 1e-3) << "the step goes forward";
+  EXPECT_EQ(ahead.stats[lateral].initial_cost, none.stats[lateral].initial_cost);
+  EXPECT_EQ(ahead.step_offset.y(), none.step_offset.y());
+  EXPECT_GT(aside.stats[lateral].initial_cost, none.stats[lateral].initial_cost);
+  EXPECT_EQ(aside.stats[sagittal].initial_cost, none.stats[sagittal].initial_cost);
+  EXPECT_EQ(aside.step_offset.x(), none.step_offset.x());
+}
+
 // Laterally the swing foot steps outward for a push to its own side, and for a push to the
 // stance side moves at most max_step_inward towards the stance foot (the legs never cross).
 TEST(PredictiveStabilizer, ALateralPushStepsOutwardOrAtMostTheInwardBound) {

@@ -342,11 +342,12 @@ int run(const Files& files) {
       mpc_input.inclination_rate = input.inclination_rate;
       mpc_input.z = {NAN, NAN};
       mpc_input.zd = {0.0, 0.0};
-      mpc_input.disturbance = {0.0, 0.0};
+      mpc_input.disturbance.setZero();
       if (estimate && mpc_config.estimate_states == "all") {
         mpc_input.z = {estimate->state[0][0], estimate->state[1][0]};
         mpc_input.zd = {estimate->state[0][2], estimate->state[1][2]};
-        mpc_input.disturbance = {estimate->state[0][4], estimate->state[1][4]};
+        mpc_input.disturbance = model::inclination_of_lean(
+            estimate->state[0][4], estimate->state[1][4], estimate->frame.yaw);
       }
       mpc_input.com_offset = modification.com_offset();
       mpc_input.com_velocity_offset = modification.com_velocity_offset();

@@ -217,7 +217,10 @@ struct StabilizerInput {
   Eigen::Vector2d inclination_rate = Eigen::Vector2d::Zero();  // [rad/s]
   std::array<double, 2> z{0.0, 0.0};        // per direction [m]; NaN: the static compression
   std::array<double, 2> zd{0.0, 0.0};       // [m/s]
-  std::array<double, 2> disturbance{0.0, 0.0};  // torque per direction [N m]
+  // The observer's disturbance torque d as a world torque [about x, about y] [N m]: its
+  // per-direction figures rotated like the lean (model::inclination_of_lean with the
+  // estimate's frame yaw), so a horizon heading elsewhere takes its own components.
+  Eigen::Vector2d disturbance = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_offset = Eigen::Vector2d::Zero();    // executed Delta x_com, world [m]
   Eigen::Vector2d com_velocity_offset = Eigen::Vector2d::Zero();  // [m/s]
   std::array<Eigen::Vector3d, 2> foot_offsets{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
