@@ -65,9 +65,23 @@ TEST(Fig4, OffFallsAndTheMpcRecoversFromTheSamePushes) {
   EXPECT_LT(mpc.metrics["max_abs_inclination_deg"]["x"].as_number(), 12.0);
   EXPECT_LT(mpc.metrics["max_abs_inclination_deg"]["y"].as_number(), 12.0);
 
-  // Not compared with a second mpc run: two lockstep mpc runs usually agree bit for bit but
-  // not always (README, issue 5 status; seen in a fresh-clone ctest after the touchdown CoM
-  // offset fix), so that check would be flaky until the remaining cause is found.
+  // Lockstep: a second mpc run gives the same metrics and the same per-tick log, bit for bit
+  // (the issue's determinism; DESIGN.md section 4). Its domain is free again: the first mpc
+  // run has ended (the test is RUN_SERIAL).
+  const GraphRun again = push_in_place(out, "mpc", "mpc_again", 98);
+  ASSERT_TRUE(again.result.status) << again.result.out << again.result.err;
+  const std::string metrics[2] = {
+      lola::test::metrics_without_timing(
+          lola::test::read_file(mpc.dir + "/metrics.json").value_or("-")),
+      lola::test::metrics_without_timing(
+          lola::test::read_file(again.dir + "/metrics.json").value_or("-"))};
+  const std::string log[2] = {lola::test::read_file(mpc.dir + "/log.csv").value_or("missing"),
+                              lola::test::read_file(again.dir + "/log.csv").value_or("missing")};
+  EXPECT_EQ(metrics[0], metrics[1]);
+  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ, "
+                                << lola::test::first_difference(log[0], log[1]) << "\nkept in "
+                                << out.path();
+  if (log[0] != log[1] || metrics[0] != metrics[1]) out.keep();
 }
 
 }  // namespace
