@@ -70,18 +70,10 @@ TEST(Fig4, OffFallsAndTheMpcRecoversFromTheSamePushes) {
   // run has ended (the test is RUN_SERIAL).
   const GraphRun again = push_in_place(out, "mpc", "mpc_again", 98);
   ASSERT_TRUE(again.result.status) << again.result.out << again.result.err;
-  const std::string metrics[2] = {
-      lola::test::metrics_without_timing(
-          lola::test::read_file(mpc.dir + "/metrics.json").value_or("-")),
-      lola::test::metrics_without_timing(
-          lola::test::read_file(again.dir + "/metrics.json").value_or("-"))};
-  const std::string log[2] = {lola::test::read_file(mpc.dir + "/log.csv").value_or("missing"),
-                              lola::test::read_file(again.dir + "/log.csv").value_or("missing")};
-  EXPECT_EQ(metrics[0], metrics[1]);
-  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ, "
-                                << lola::test::first_difference(log[0], log[1]) << "\nkept in "
-                                << out.path();
-  if (log[0] != log[1] || metrics[0] != metrics[1]) out.keep();
+  const std::string difference = lola::test::lockstep_difference(
+      lola::test::lockstep_record(mpc.dir), lola::test::lockstep_record(again.dir));
+  EXPECT_EQ(difference, "") << "kept in " << out.path();
+  if (!difference.empty()) out.keep();
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ TEST(ScenarioRun, FailedCriteriaGiveANonZeroExitAndTheReason) {
 
 TEST(ScenarioRun, TheSameScenarioTwiceGivesIdenticalMetricsAndLogs) {
   lola::test::TempDir out("scenario_run");
-  std::string metrics[2], log[2];
+  lola::test::LockstepRecord records[2];
   for (int i = 0; i < 2; ++i) {
     const std::string dir = out.path() + "/run" + std::to_string(i);
     // A push inside the run, so the compared runs are not two idle ones.
@@ -57,15 +57,12 @@ TEST(ScenarioRun, TheSameScenarioTwiceGivesIdenticalMetricsAndLogs) {
                                 dir, "--runs-dir", out.path()},
                                139);
     ASSERT_TRUE(r.status && r.status->success()) << r.out << r.err;
-    metrics[i] = lola::test::metrics_without_timing(lola::test::read_file(dir + "/metrics.json").value_or("missing"));
-    log[i] = lola::test::read_file(dir + "/log.csv").value_or("missing");
+    records[i] = lola::test::lockstep_record(dir);
   }
-  EXPECT_EQ(metrics[0], metrics[1]);
-  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ, "
-                                << lola::test::first_difference(log[0], log[1]) << "\nkept in "
-                                << out.path();
-  if (log[0] != log[1] || metrics[0] != metrics[1]) out.keep();
-  EXPECT_NE(metrics[0].find("\"ticks\": 2000"), std::string::npos) << metrics[0];
+  const std::string difference = lola::test::lockstep_difference(records[0], records[1]);
+  EXPECT_EQ(difference, "") << "kept in " << out.path();
+  if (!difference.empty()) out.keep();
+  EXPECT_NE(records[0].metrics.find("\"ticks\": 2000"), std::string::npos) << records[0].metrics;
 }
 
 TEST(ScenarioRun, BadScenarioIsRefusedWithFileLineAndKey) {

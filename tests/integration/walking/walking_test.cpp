@@ -117,22 +117,19 @@ TEST(Walking, StepsInPlaceInRealtime) {
 
 TEST(Walking, LockstepRunsAreDeterministic) {
   lola::test::TempDir out("walking");
-  std::string metrics[2], log[2];
+  lola::test::LockstepRecord records[2];
   for (int i = 0; i < 2; ++i) {
     // Long enough for four steps: touchdowns, re-anchored plans and extensions are in it.
     const ComposeRun run = compose_run(out, "run" + std::to_string(i),
                                 {"--scenario", "step_in_place", "--set", "duration_s=4.0"}, 8);
     ASSERT_TRUE(run.result.status && run.result.status->success())
         << run.result.out << run.result.err;
-    metrics[i] = lola::test::metrics_without_timing(lola::test::read_file(run.dir + "/metrics.json").value_or("-"));
-    log[i] = lola::test::read_file(run.dir + "/log.csv").value_or("missing");
+    records[i] = lola::test::lockstep_record(run.dir);
   }
-  EXPECT_EQ(metrics[0], metrics[1]);
-  EXPECT_TRUE(log[0] == log[1]) << "the per-tick logs differ, "
-                                << lola::test::first_difference(log[0], log[1]) << "\nkept in "
-                                << out.path();
-  if (log[0] != log[1] || metrics[0] != metrics[1]) out.keep();
-  EXPECT_NE(metrics[0].find("\"touchdowns\": 3"), std::string::npos) << metrics[0];
+  const std::string difference = lola::test::lockstep_difference(records[0], records[1]);
+  EXPECT_EQ(difference, "") << "kept in " << out.path();
+  if (!difference.empty()) out.keep();
+  EXPECT_NE(records[0].metrics.find("\"touchdowns\": 3"), std::string::npos) << records[0].metrics;
 }
 
 TEST(Walking, InOneProcessTheControllersStepInPlaceAsOverTheBus) {

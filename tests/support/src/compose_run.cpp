@@ -60,4 +60,18 @@ std::string first_difference(const std::string& a, const std::string& b) {
   return out.str();
 }
 
+LockstepRecord lockstep_record(const std::string& dir) {
+  return {metrics_without_timing(read_file(dir + "/metrics.json").value_or("missing")),
+          read_file(dir + "/log.csv").value_or("missing")};
+}
+
+std::string lockstep_difference(const LockstepRecord& a, const LockstepRecord& b) {
+  std::string difference;
+  if (a.metrics != b.metrics)
+    difference += "metrics.json differs, " + first_difference(a.metrics, b.metrics) + "\n";
+  if (a.log != b.log)
+    difference += "the per-tick logs differ, " + first_difference(a.log, b.log) + "\n";
+  return difference;
+}
+
 }  // namespace lola::test

@@ -38,4 +38,15 @@ std::string metrics_without_timing(const std::string& metrics);
 /// the line counts of both; empty if they are equal.
 std::string first_difference(const std::string& a, const std::string& b);
 
+/// What two lockstep runs of one scenario give identically, from a run's --out directory:
+/// metrics.json without its timing and the per-tick log.csv ("missing" for an absent file).
+struct LockstepRecord {
+  std::string metrics;
+  std::string log;
+};
+LockstepRecord lockstep_record(const std::string& dir);
+
+/// Empty if the two records are identical; otherwise which part differs, and where.
+std::string lockstep_difference(const LockstepRecord& a, const LockstepRecord& b);
+
 }  // namespace lola::test
